@@ -1,0 +1,90 @@
+#include "grid/field.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "grid/grid.hpp"
+
+namespace hibmpm {
+
+Field::Field(const Grid& grid, std::string name, double value) : grid_(&grid), name_(std::move(name)) {
+  HIBMPM_PETSC(DMCreateLocalVector(grid.dm(), local_.out()));
+  PetscInt n = 0;
+  HIBMPM_PETSC(VecGetLocalSize(local_.get(), &n));
+  size_ = static_cast<std::size_t>(n);
+  // A sequential Vec's storage does not move for its lifetime, so the pointer
+  // may outlive the Get/Restore pair; kernels then index it without PETSc calls.
+  PetscScalar* a = nullptr;
+  HIBMPM_PETSC(VecGetArray(local_.get(), &a));
+  data_ = a;
+  HIBMPM_PETSC(VecRestoreArray(local_.get(), &a));
+  fill(value);
+}
+
+void Field::fill(double v) { std::fill(data_, data_ + size_, v); }
+
+void Field::copy_from(const Field& other) { std::copy(other.data_, other.data_ + size_, data_); }
+
+void Field::exchange() { exchange({this}); }
+
+void Field::exchange(std::initializer_list<Field*> fields) {
+  for (Field* f : fields)
+    HIBMPM_PETSC(DMLocalToLocalBegin(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
+  for (Field* f : fields)
+    HIBMPM_PETSC(DMLocalToLocalEnd(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
+}
+
+namespace {
+// Global vector in natural ordering, scattered to rank 0.
+struct NaturalScatter {
+  VecHandle global, natural, zero;
+  VecScatterHandle scatter;
+  explicit NaturalScatter(DM dm) {
+    HIBMPM_PETSC(DMCreateGlobalVector(dm, global.out()));
+    HIBMPM_PETSC(DMDACreateNaturalVector(dm, natural.out()));
+    HIBMPM_PETSC(VecScatterCreateToZero(natural.get(), scatter.out(), zero.out()));
+  }
+};
+}  // namespace
+
+std::vector<double> Field::gather() const {
+  DM dm = grid_->dm();
+  NaturalScatter s(dm);
+  HIBMPM_PETSC(DMLocalToGlobal(dm, local_.get(), INSERT_VALUES, s.global.get()));
+  HIBMPM_PETSC(DMDAGlobalToNaturalBegin(dm, s.global.get(), INSERT_VALUES, s.natural.get()));
+  HIBMPM_PETSC(DMDAGlobalToNaturalEnd(dm, s.global.get(), INSERT_VALUES, s.natural.get()));
+  HIBMPM_PETSC(VecScatterBegin(s.scatter.get(), s.natural.get(), s.zero.get(), INSERT_VALUES, SCATTER_FORWARD));
+  HIBMPM_PETSC(VecScatterEnd(s.scatter.get(), s.natural.get(), s.zero.get(), INSERT_VALUES, SCATTER_FORWARD));
+  std::vector<double> out;
+  PetscInt n = 0;
+  HIBMPM_PETSC(VecGetLocalSize(s.zero.get(), &n));
+  if (n > 0) {
+    const PetscScalar* a = nullptr;
+    HIBMPM_PETSC(VecGetArrayRead(s.zero.get(), &a));
+    out.assign(a, a + n);
+    HIBMPM_PETSC(VecRestoreArrayRead(s.zero.get(), &a));
+  }
+  return out;
+}
+
+void Field::scatter(const std::vector<double>& natural) {
+  DM dm = grid_->dm();
+  NaturalScatter s(dm);
+  PetscInt n = 0;
+  HIBMPM_PETSC(VecGetLocalSize(s.zero.get(), &n));
+  if (n > 0) {
+    if (static_cast<std::size_t>(n) != natural.size())
+      throw std::invalid_argument("Field::scatter: array size does not match the grid");
+    PetscScalar* a = nullptr;
+    HIBMPM_PETSC(VecGetArray(s.zero.get(), &a));
+    std::copy(natural.begin(), natural.end(), a);
+    HIBMPM_PETSC(VecRestoreArray(s.zero.get(), &a));
+  }
+  HIBMPM_PETSC(VecScatterBegin(s.scatter.get(), s.zero.get(), s.natural.get(), INSERT_VALUES, SCATTER_REVERSE));
+  HIBMPM_PETSC(VecScatterEnd(s.scatter.get(), s.zero.get(), s.natural.get(), INSERT_VALUES, SCATTER_REVERSE));
+  HIBMPM_PETSC(DMDANaturalToGlobalBegin(dm, s.natural.get(), INSERT_VALUES, s.global.get()));
+  HIBMPM_PETSC(DMDANaturalToGlobalEnd(dm, s.natural.get(), INSERT_VALUES, s.global.get()));
+  HIBMPM_PETSC(DMGlobalToLocal(dm, s.global.get(), INSERT_VALUES, local_.get()));
+}
+
+}  // namespace hibmpm

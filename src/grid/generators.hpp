@@ -1,0 +1,35 @@
+#pragma once
+// Built-in grid generators. Each returns the layout and coordinate map a Grid
+// is built from. Node-based periodicity: with N nodes over a period L the
+// spacing is L/N and node N coincides with node 0 (it is not stored).
+#include <string>
+
+#include "grid/grid.hpp"
+
+namespace hibmpm {
+
+/// One-dimensional node distribution on [0, 1] (clustering per axis).
+struct Stretching {
+  enum class Kind { none, both_ends, low_end, high_end, point };
+  Kind kind = Kind::none;
+  double strength = 0.0;  // tanh/sinh clustering parameter beta (> 0 clusters)
+  double focus = 0.5;     // clustering point as a fraction of the axis (Kind::point)
+  /// Maps s in [0,1] to [0,1]; monotone, with s = 0, 1 fixed.
+  double operator()(double s) const;
+};
+
+struct GridRecipe {
+  GridLayout layout;
+  CoordinateMap map;
+};
+
+/// Box [lo, hi] with nx*ny*nz nodes, optional stretching and periodic axes.
+GridRecipe cartesian_grid(const Int3& n, const Vec3& lo, const Vec3& hi, const std::array<bool, 3>& periodic,
+                          const std::array<Stretching, 3>& stretch = {});
+
+/// Annulus r in [r_inner, r_outer] (index i), full circle theta (index j,
+/// periodic), axis z in [z_lo, z_hi] (index k). Radial stretching optional.
+GridRecipe annulus_grid(const Int3& n, double r_inner, double r_outer, double z_lo, double z_hi, bool periodic_z,
+                        const Stretching& radial = {});
+
+}  // namespace hibmpm

@@ -1,0 +1,34 @@
+#pragma once
+// Metric terms of the curvilinear grid (paper Eq. 1: xi^l_{x_m}, J, g^{rl}) in
+// the finite-volume form that preserves a uniform flow exactly on any grid.
+//
+// Every node owns the dual cell whose corners are the centroids of its eight
+// surrounding cells. The face between nodes p and p+e_l carries the area
+// vector S^l = (grad xi^l / J)_{p+1/2 e_l}, the cross product of the face
+// diagonals, so the six face vectors of each dual cell sum to zero to
+// round-off (geometric conservation law). The face of direction l at
+// p + 1/2 e_l is stored at index p.
+#include <array>
+
+#include "grid/grid.hpp"
+
+namespace hibmpm {
+
+struct Metrics {
+  explicit Metrics(const Grid& grid);
+
+  /// Face area vectors S^l_m at faces p + 1/2 e_l: face_area[l][m].
+  std::array<std::array<Field, 3>, 3> face_area;
+  /// (g^{rl} / J) at faces p + 1/2 e_l: face_g[l][r] = J_f S^l_f . S^r_f.
+  std::array<std::array<Field, 3>, 3> face_g;
+  /// xi^l_{x_m} / J at nodes: node_area[l][m] = (S^l_{p+1/2} + S^l_{p-1/2}) / 2.
+  std::array<std::array<Field, 3>, 3> node_area;
+  /// Dual-cell volume 1/J at nodes.
+  Field volume;
+
+  /// Largest |sum of the six outward face vectors| / (sum of their magnitudes)
+  /// over owned nodes (all ranks): the discrete GCL defect, round-off sized.
+  double gcl_defect() const;
+};
+
+}  // namespace hibmpm

@@ -1,0 +1,204 @@
+#include "io/case_config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <regex>
+
+#include "io/case_schema.hpp"
+#include "util/errors.hpp"
+
+namespace hibmpm {
+
+namespace {
+
+Stretching::Kind stretch_kind(const std::string& s) {
+  if (s == "both_ends") return Stretching::Kind::both_ends;
+  if (s == "low_end") return Stretching::Kind::low_end;
+  if (s == "high_end") return Stretching::Kind::high_end;
+  if (s == "point") return Stretching::Kind::point;
+  return Stretching::Kind::none;
+}
+
+FaceCondition read_condition(const CaseFile& f, const std::string& at) {
+  FaceCondition c;
+  c.kind = face_kind_from_string(f.string(at + ".kind"));
+  c.velocity = f.vec3(at + ".velocity");
+  c.parabolic = f.string(at + ".profile") == "parabolic";
+  c.pressure = f.number(at + ".pressure");
+  return c;
+}
+
+// Problems across keys, reported together like the schema's.
+struct Checks {
+  std::string text;
+  void fail(const std::string& where, const std::string& what) { text += where + what + "\n"; }
+  void raise() {
+    if (text.empty()) return;
+    text.pop_back();
+    throw InputError(text);
+  }
+};
+
+void check_face(Checks& ck, const CaseFile& f, const std::string& at, const FaceCondition& c, int face) {
+  const int axis = face / 2;
+  const double outward = face % 2 == 0 ? -1.0 : 1.0;
+  const double vn = c.velocity[axis] * outward;
+  if ((c.kind == FaceKind::moving_wall || c.kind == FaceKind::slip) && c.velocity[axis] != 0.0)
+    ck.fail(f.where(at + ".velocity"),
+            fmt::format("'{}.velocity' has a component normal to the face ({} m/s): a wall cannot move through "
+                        "itself; use kind = \"inflow\" for flow through the face",
+                        at, c.velocity[axis]));
+  if (c.kind == FaceKind::inflow && vn >= 0.0)
+    ck.fail(f.where(at + ".velocity"),
+            fmt::format("'{}' is an inflow but its velocity {} m/s along the face normal does not point into "
+                        "the domain",
+                        at, c.velocity[axis]));
+  if (c.kind == FaceKind::wall && c.velocity.squaredNorm() > 0.0)
+    ck.fail(f.where(at + ".velocity"),
+            fmt::format("'{}' is a fixed wall but has a velocity; use kind = \"moving_wall\"", at));
+}
+
+}  // namespace
+
+FaceKind face_kind_from_string(const std::string& s) {
+  static const std::pair<const char*, FaceKind> table[] = {
+      {"wall", FaceKind::wall},         {"moving_wall", FaceKind::moving_wall}, {"inflow", FaceKind::inflow},
+      {"outflow", FaceKind::outflow},   {"convective", FaceKind::convective},   {"slip", FaceKind::slip},
+      {"periodic", FaceKind::periodic}};
+  for (const auto& [name, k] : table)
+    if (s == name) return k;
+  throw InputError(fmt::format("unknown boundary kind '{}'", s));
+}
+
+const char* to_string(FaceKind k) {
+  switch (k) {
+    case FaceKind::wall: return "wall";
+    case FaceKind::moving_wall: return "moving_wall";
+    case FaceKind::inflow: return "inflow";
+    case FaceKind::outflow: return "outflow";
+    case FaceKind::convective: return "convective";
+    case FaceKind::slip: return "slip";
+    case FaceKind::periodic: return "periodic";
+  }
+  return "?";
+}
+
+CaseConfig build_case_config(const CaseFile& f) {
+  Checks ck;
+  CaseConfig c;
+  c.case_file = f.file();
+  c.name = f.string("case.name");
+  if (!std::regex_match(c.name, std::regex("[A-Za-z0-9_.-]+")) || c.name == "." || c.name == "..")
+    ck.fail(f.where("case.name"), fmt::format("'case.name' = \"{}\" must use only letters, digits, '_', '-', '.' "
+                                              "(it names the output folder)",
+                                              c.name));
+  c.description = f.string("case.description");
+
+  // Grid.
+  GridConfig& g = c.grid;
+  g.type = f.string("grid.type");
+  g.nodes = f.int3("grid.nodes");
+  g.lo = f.vec3("grid.lo");
+  g.hi = f.vec3("grid.hi");
+  const auto kinds = f.strings("grid.stretch");
+  const Vec3 strength = f.vec3("grid.stretch_strength"), focus = f.vec3("grid.stretch_focus");
+  for (int d = 0; d < 3; ++d) g.stretch[d] = {stretch_kind(kinds[d]), strength[d], focus[d]};
+  g.r_inner = f.number("grid.r_inner");
+  g.r_outer = f.number("grid.r_outer");
+  g.format = f.string("grid.format");
+  g.scale = f.number("grid.scale");
+  g.ranks = f.int3("grid.ranks");
+  if (!f.string("grid.file").empty()) g.file = std::filesystem::absolute(f.base_dir() / f.string("grid.file"));
+  if (g.type == "cartesian") {
+    for (int d = 0; d < 3; ++d)
+      if (!(g.hi[d] > g.lo[d]))
+        ck.fail(f.where("grid.hi"), fmt::format("'grid.hi' must exceed 'grid.lo' in every direction (axis {}: {} "
+                                                "<= {})",
+                                                d, g.hi[d], g.lo[d]));
+  } else if (g.type == "annulus") {
+    if (!(g.r_outer > g.r_inner))
+      ck.fail(f.where("grid.r_outer"), fmt::format("'grid.r_outer' ({}) must exceed 'grid.r_inner' ({})",
+                                                   g.r_outer, g.r_inner));
+    if (!(g.hi[2] > g.lo[2]))
+      ck.fail(f.where("grid.hi"), "'grid.hi[2]' must exceed 'grid.lo[2]' (the axial extent of the annulus)");
+  } else if (g.type == "plot3d") {
+    if (g.file.empty())
+      ck.fail(f.where("grid.type"), "grid.type = \"plot3d\" needs 'grid.file', the Plot3D grid to read");
+    else if (!std::filesystem::exists(g.file))
+      ck.fail(f.where("grid.file"), fmt::format("grid file '{}' does not exist", g.file.string()));
+  }
+
+  // Boundaries: kinds, patches, periodic pairs.
+  for (int face = 0; face < 6; ++face) {
+    const std::string at = "boundary." + face_names()[face];
+    FaceConfig& fc = c.faces[face];
+    fc.condition = read_condition(f, at);
+    check_face(ck, f, at, fc.condition, face);
+    for (std::size_t p = 0; p < f.count(at + ".patch"); ++p) {
+      const std::string pat = fmt::format("{}.patch[{}]", at, p);
+      BoundaryPatch bp{f.vec3(pat + ".lo"), f.vec3(pat + ".hi"), read_condition(f, pat)};
+      if (fc.condition.kind == FaceKind::periodic)
+        ck.fail(f.where(pat + ".kind"), fmt::format("'{}' is periodic and cannot have patches", at));
+      for (int d = 0; d < 3; ++d)
+        if (bp.hi[d] < bp.lo[d])
+          ck.fail(f.where(pat + ".hi"), fmt::format("'{}.hi' must not be below '{}.lo'", pat, pat));
+      check_face(ck, f, pat, bp.condition, face);
+      fc.patches.push_back(bp);
+    }
+  }
+  for (int d = 0; d < 3; ++d) {
+    const bool lo = c.faces[2 * d].condition.kind == FaceKind::periodic;
+    const bool hi = c.faces[2 * d + 1].condition.kind == FaceKind::periodic;
+    if (lo != hi) {
+      const std::string one = "boundary." + face_names()[lo ? 2 * d : 2 * d + 1];
+      const std::string other = "boundary." + face_names()[lo ? 2 * d + 1 : 2 * d];
+      ck.fail(f.where(one + ".kind"), fmt::format("'{}' is periodic but '{}' is not: periodic faces come in pairs",
+                                                  one, other));
+    }
+    g.periodic[d] = lo && hi;
+  }
+  if (g.type == "annulus" && !g.periodic[1])
+    ck.fail(f.where("grid.type"), "an annulus grid closes on itself in j: set boundary.ymin.kind and "
+                                  "boundary.ymax.kind to \"periodic\"");
+  if (g.type == "annulus" && g.periodic[0])
+    ck.fail(f.where("boundary.xmin.kind"), "the radial direction (i) of an annulus grid cannot be periodic");
+
+  // Fluid, solver, time.
+  c.fluid = {f.number("fluid.density"), f.number("fluid.viscosity"), f.vec3("fluid.gravity"),
+             f.number("fluid.reference_length"), f.number("fluid.reference_velocity")};
+  SolverConfig& s = c.solver;
+  s.pseudo_scheme = f.string("solver.pseudo_scheme");
+  s.time_scheme = f.string("solver.time_scheme");
+  s.beta = f.number("solver.beta");
+  s.cfl = f.number("solver.cfl");
+  s.vnn = f.number("solver.vnn");
+  s.dissipation = f.number("solver.dissipation");
+  s.momentum_dissipation = f.number("solver.momentum_dissipation");
+  s.residual_smoothing = f.boolean("solver.residual_smoothing");
+  s.max_pseudo_iterations = int(f.integer("solver.max_pseudo_iterations"));
+  s.rel_tol = f.number("solver.rel_tol");
+  s.abs_tol = f.number("solver.abs_tol");
+  s.div_tol = f.number("solver.div_tol");
+  c.time = {f.boolean("time.steady"), f.number("time.dt"), f.number("time.end"), f.integer("time.max_steps")};
+  if (!c.time.steady && c.time.dt > c.time.end)
+    ck.fail(f.where("time.dt"), fmt::format("'time.dt' ({} s) exceeds 'time.end' ({} s)", c.time.dt, c.time.end));
+
+  c.body_count = f.count("body");
+
+  c.output.dir = f.string("output.dir").empty() ? std::filesystem::path("out") / c.name
+                                                : std::filesystem::path(f.string("output.dir"));
+  c.output.field_every = int(f.integer("output.field_every"));
+  c.output.csv_every = int(f.integer("output.csv_every"));
+  c.output.checkpoint_every = int(f.integer("output.checkpoint_every"));
+  c.output.metrics = f.boolean("output.metrics");
+
+  for (std::size_t m = 0; m < f.count("monitor"); ++m) {
+    const std::string at = fmt::format("monitor[{}]", m);
+    c.monitors.push_back({f.string(at + ".name"), f.vec3(at + ".position"), f.strings(at + ".quantities")});
+  }
+  ck.raise();
+  return c;
+}
+
+}  // namespace hibmpm

@@ -1,0 +1,98 @@
+#pragma once
+// The case as typed plain data in SI units, after the cross-key checks that
+// the per-key schema cannot express (periodic pairs, grid-type requirements,
+// contradictory boundary conditions). Physics code is built from these.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "grid/generators.hpp"
+#include "io/case_file.hpp"
+
+namespace hibmpm {
+
+struct GridConfig {
+  std::string type;  // cartesian | annulus | plot3d
+  Int3 nodes{};
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Ones();
+  std::array<Stretching, 3> stretch{};
+  double r_inner = 0.5, r_outer = 1.0;
+  std::filesystem::path file;  // absolute after resolution
+  std::string format;
+  double scale = 1.0;
+  Int3 ranks{};
+  std::array<bool, 3> periodic{};
+};
+
+enum class FaceKind { wall, moving_wall, inflow, outflow, convective, slip, periodic };
+
+struct FaceCondition {
+  FaceKind kind = FaceKind::wall;
+  Vec3 velocity = Vec3::Zero();
+  bool parabolic = false;
+  double pressure = 0.0;
+};
+
+struct BoundaryPatch {
+  Vec3 lo, hi;
+  FaceCondition condition;
+};
+
+struct FaceConfig {
+  FaceCondition condition;
+  std::vector<BoundaryPatch> patches;
+};
+
+struct FluidConfig {
+  double density = 1.0, viscosity = 1.0;
+  Vec3 gravity = Vec3::Zero();
+  double reference_length = 0.0, reference_velocity = 0.0;
+};
+
+struct SolverConfig {
+  std::string pseudo_scheme, time_scheme;
+  double beta, cfl, vnn, dissipation, momentum_dissipation;
+  bool residual_smoothing;
+  int max_pseudo_iterations;
+  double rel_tol, abs_tol, div_tol;
+};
+
+struct TimeConfig {
+  bool steady = false;
+  double dt = 1.0, end = 1.0;
+  long long max_steps = 0;
+};
+
+struct OutputConfig {
+  std::filesystem::path dir;
+  int field_every = 10, csv_every = 1, checkpoint_every = 100;
+  bool metrics = false;
+};
+
+struct MonitorConfig {
+  std::string name;
+  Vec3 position;
+  std::vector<std::string> quantities;
+};
+
+struct CaseConfig {
+  std::string name, description;
+  std::filesystem::path case_file;
+  GridConfig grid;
+  FluidConfig fluid;
+  SolverConfig solver;
+  TimeConfig time;
+  std::array<FaceConfig, 6> faces;  // xmin, xmax, ymin, ymax, zmin, zmax
+  std::size_t body_count = 0;
+  OutputConfig output;
+  std::vector<MonitorConfig> monitors;
+};
+
+/// Builds the typed case; throws InputError naming file, line and key.
+CaseConfig build_case_config(const CaseFile& file);
+
+FaceKind face_kind_from_string(const std::string& s);
+const char* to_string(FaceKind k);
+
+}  // namespace hibmpm

@@ -1,0 +1,410 @@
+#include "io/case_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace hibmpm {
+
+namespace {
+
+using T = KeyType;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+KeySpec key(std::string path, T type, std::string unit, std::optional<std::string> def, std::string doc) {
+  return KeySpec{std::move(path), type, std::move(unit), std::move(def), std::move(doc)};
+}
+KeySpec positive(KeySpec k) {
+  k.min = 0.0;
+  k.min_exclusive = true;
+  return k;
+}
+KeySpec at_least(KeySpec k, double lo) {
+  k.min = lo;
+  return k;
+}
+KeySpec between(KeySpec k, double lo, double hi) {
+  k.min = lo;
+  k.max = hi;
+  return k;
+}
+KeySpec one_of(KeySpec k, std::vector<std::string> c) {
+  k.choices = std::move(c);
+  return k;
+}
+KeySpec sized(KeySpec k, int n) {
+  k.length = n;
+  return k;
+}
+
+const std::vector<std::string> kBoundaryKinds = {"wall", "moving_wall", "inflow", "outflow", "convective", "slip",
+                                                  "periodic"};
+
+std::vector<KeySpec> build_keys() {
+  std::vector<KeySpec> k;
+  // [case]
+  k.push_back(key("case.name", T::string, "-", std::nullopt,
+                  "Name of the run: letters, digits, `_`, `-`, `.`; the default output folder is `out/<name>/`."));
+  k.push_back(key("case.description", T::string, "-", "\"\"", "Free text copied into summary.json."));
+
+  // [grid]
+  k.push_back(one_of(key("grid.type", T::string, "-", "\"cartesian\"",
+                         "Grid generator: `cartesian` box (uniform or stretched per axis), `annulus` (i radial, j "
+                         "azimuthal and periodic, k axial), `plot3d` (read from `grid.file`)."),
+                     {"cartesian", "annulus", "plot3d"}));
+  k.push_back(sized(at_least(key("grid.nodes", T::integer_array, "-", std::nullopt,
+                                 "Nodes per index direction [ni, nj, nk]; for `plot3d` it must match the file."),
+                             3),
+                    3));
+  k.push_back(sized(key("grid.lo", T::number_array, "m", "[0.0, 0.0, 0.0]",
+                        "Lower corner of the `cartesian` box; `annulus` uses lo[2] as the start of the axis."),
+                    3));
+  k.push_back(sized(key("grid.hi", T::number_array, "m", "[1.0, 1.0, 1.0]",
+                        "Upper corner of the `cartesian` box; `annulus` uses hi[2] as the end of the axis. On a "
+                        "periodic axis hi - lo is the period and node N coincides with node 0."),
+                    3));
+  k.push_back(sized(one_of(key("grid.stretch", T::string_array, "-", "[\"none\", \"none\", \"none\"]",
+                               "Node clustering per index direction: `none`, `both_ends` (tanh, toward both "
+                               "walls), `low_end`, `high_end`, `point` (Roberts, toward `stretch_focus`)."),
+                           {"none", "both_ends", "low_end", "high_end", "point"}),
+                    3));
+  k.push_back(sized(at_least(key("grid.stretch_strength", T::number_array, "-", "[2.0, 2.0, 2.0]",
+                                 "Clustering parameter beta per direction (0 = uniform, 2 = moderate, 4 = strong)."),
+                             0.0),
+                    3));
+  k.push_back(sized(between(key("grid.stretch_focus", T::number_array, "-", "[0.5, 0.5, 0.5]",
+                                "Clustering point of `point` stretching as a fraction of the axis."),
+                            0.0, 1.0),
+                    3));
+  k.push_back(positive(key("grid.r_inner", T::number, "m", "0.5", "Inner radius of the `annulus` grid.")));
+  k.push_back(positive(key("grid.r_outer", T::number, "m", "1.0", "Outer radius of the `annulus` grid.")));
+  k.push_back(key("grid.file", T::string, "-", "\"\"",
+                  "Plot3D grid file (single block, whole or multi-grid header), relative to the case file."));
+  k.push_back(one_of(key("grid.format", T::string, "-", "\"auto\"",
+                         "Plot3D encoding: `ascii`, `binary` (Fortran unformatted records or raw stream, either "
+                         "byte order, 32- or 64-bit reals), or `auto` to detect."),
+                     {"auto", "ascii", "binary"}));
+  k.push_back(positive(key("grid.scale", T::number, "-", "1.0", "Factor applied to Plot3D coordinates to get metres.")));
+  k.push_back(sized(at_least(key("grid.ranks", T::integer_array, "-", "[0, 0, 0]",
+                                 "MPI ranks per direction; 0 lets PETSc choose. The product must equal the rank "
+                                 "count where all three are given."),
+                             0),
+                    3));
+
+  // [fluid]
+  k.push_back(positive(key("fluid.density", T::number, "kg/m^3", std::nullopt, "Fluid density rho_f.")));
+  k.push_back(positive(key("fluid.viscosity", T::number, "Pa s", std::nullopt, "Dynamic viscosity mu.")));
+  k.push_back(sized(key("fluid.gravity", T::number_array, "m/s^2", "[0.0, 0.0, 0.0]",
+                        "Gravitational acceleration. The fluid solves for the dynamic pressure (hydrostatics "
+                        "removed); bodies feel their net weight (rho_s - rho_f) g V."),
+                    3));
+  k.push_back(at_least(key("fluid.reference_length", T::number, "m", "0.0",
+                           "Length scale of the internal non-dimensionalisation; 0 = the first body's diameter, else "
+                           "the smallest domain extent."),
+                       0.0));
+  k.push_back(at_least(key("fluid.reference_velocity", T::number, "m/s", "0.0",
+                           "Velocity scale of the internal non-dimensionalisation; 0 = the largest boundary speed, "
+                           "else the viscous speed mu / (rho L)."),
+                       0.0));
+
+  // [solver]
+  k.push_back(one_of(key("solver.pseudo_scheme", T::string, "-", "\"rk4\"",
+                         "Pseudo-time iteration: `rk4`, the paper's four-stage Runge-Kutta with local pseudo steps."),
+                     {"rk4"}));
+  k.push_back(positive(key("solver.beta", T::number, "-", "2.0",
+                           "Artificial compressibility beta (Chorin form dp/dtau + beta div v = 0), in reference "
+                           "units.")));
+  k.push_back(positive(key("solver.cfl", T::number, "-", "4.0",
+                           "Pseudo-time CFL number on the artificial-compressibility wave speed (about 2.5 without "
+                           "residual smoothing, up to 6 with it).")));
+  k.push_back(positive(key("solver.vnn", T::number, "-", "0.5", "Von Neumann number of the viscous pseudo-time limit.")));
+  k.push_back(between(key("solver.dissipation", T::number, "-", "0.03",
+                          "Fourth-difference artificial dissipation epsilon_4 in the continuity equation (against "
+                          "odd-even pressure decoupling)."),
+                      0.0, 0.25));
+  k.push_back(between(key("solver.momentum_dissipation", T::number, "-", "0.0",
+                          "Fourth-difference dissipation epsilon_4 in the momentum equations."),
+                      0.0, 0.25));
+  k.push_back(key("solver.residual_smoothing", T::boolean, "-", "true",
+                  "Implicit residual smoothing (ADI, one tridiagonal solve per direction)."));
+  k.push_back(at_least(key("solver.max_pseudo_iterations", T::integer, "-", "200",
+                           "Cap on pseudo iterations per physical step."),
+                       1));
+  k.push_back(positive(key("solver.rel_tol", T::number, "-", "1e-3",
+                           "Momentum residual relative to the first pseudo iteration of the step.")));
+  k.push_back(positive(key("solver.abs_tol", T::number, "-", "1e-6", "Absolute momentum residual, reference units.")));
+  k.push_back(positive(key("solver.div_tol", T::number, "-", "1e-4", "Largest |div v|, reference units.")));
+  k.push_back(one_of(key("solver.time_scheme", T::string, "-", "\"bdf2\"",
+                         "Physical-time discretisation: `bdf2` (BDF1 on the first step) or `bdf1`."),
+                     {"bdf2", "bdf1"}));
+
+  // [time]
+  k.push_back(key("time.steady", T::boolean, "-", "false", "Solve for the steady state by pseudo time alone."));
+  k.push_back(positive(key("time.dt", T::number, "s", "1.0", "Physical time step (unsteady runs).")));
+  k.push_back(positive(key("time.end", T::number, "s", std::nullopt, "End time; for steady runs the pseudo-time budget "
+                                                                     "is `solver.max_pseudo_iterations`.")));
+  k.push_back(at_least(key("time.max_steps", T::integer, "-", "0", "Stop after this many steps; 0 = no limit."), 0));
+
+  // [boundary.<face>]
+  k.push_back(one_of(key("boundary.<face>.kind", T::string, "-", "\"wall\"",
+                         "Condition on the face: `wall` (no-slip), `moving_wall` (prescribed wall velocity), "
+                         "`inflow` (prescribed velocity), `outflow` (zero gradient, p = `pressure`), `convective` "
+                         "(non-reflecting: convective velocity, characteristic pressure), `slip` (symmetry), "
+                         "`periodic` (both opposite faces)."),
+                     kBoundaryKinds));
+  k.push_back(sized(key("boundary.<face>.velocity", T::number_array, "m/s", "[0.0, 0.0, 0.0]",
+                        "Wall velocity (`moving_wall`) or inflow velocity (`inflow`; peak value for `parabolic`)."),
+                    3));
+  k.push_back(one_of(key("boundary.<face>.profile", T::string, "-", "\"uniform\"",
+                         "Inflow profile across the face: `uniform` or `parabolic` (zero on the face's edges)."),
+                     {"uniform", "parabolic"}));
+  k.push_back(key("boundary.<face>.pressure", T::number, "Pa", "0.0", "Reference pressure of `outflow`/`convective`."));
+  k.push_back(sized(key("boundary.<face>.patch[].lo", T::number_array, "m", std::nullopt,
+                        "Lower corner of the box selecting the face nodes this patch applies to."),
+                    3));
+  k.push_back(sized(key("boundary.<face>.patch[].hi", T::number_array, "m", std::nullopt,
+                        "Upper corner of the patch box."),
+                    3));
+  k.push_back(one_of(key("boundary.<face>.patch[].kind", T::string, "-", std::nullopt,
+                         "Condition on the patch (any face kind except `periodic`)."),
+                     {"wall", "moving_wall", "inflow", "outflow", "convective", "slip"}));
+  k.push_back(sized(key("boundary.<face>.patch[].velocity", T::number_array, "m/s", "[0.0, 0.0, 0.0]",
+                        "Patch velocity, as for the face."),
+                    3));
+  k.push_back(one_of(key("boundary.<face>.patch[].profile", T::string, "-", "\"uniform\"",
+                         "Patch inflow profile, `uniform` or `parabolic` across the patch."),
+                     {"uniform", "parabolic"}));
+  k.push_back(key("boundary.<face>.patch[].pressure", T::number, "Pa", "0.0", "Patch reference pressure."));
+
+  // [[body]]
+  k.push_back(key("body[].name", T::string, "-", std::nullopt, "Body name; prefixes its CSV columns (`sphere.vz`)."));
+  k.push_back(one_of(key("body[].shape", T::string, "-", std::nullopt,
+                         "Surface: generated `sphere`, `ellipsoid`, `box`, `cylinder`, or `mesh` read from "
+                         "`body[].file` (STL ascii/binary, Wavefront OBJ)."),
+                     {"sphere", "ellipsoid", "box", "cylinder", "mesh"}));
+  k.push_back(key("body[].file", T::string, "-", "\"\"", "Surface mesh file for `mesh`, relative to the case file."));
+  k.push_back(at_least(key("body[].triangles", T::integer, "-", "1000",
+                           "Target triangle count of generated surfaces (the paper uses 350, 1000, 1900, 3800)."),
+                       20));
+  k.push_back(positive(key("body[].radius", T::number, "m", "0.5", "Radius of `sphere` and `cylinder`.")));
+  k.push_back(sized(positive(key("body[].radii", T::number_array, "m", "[0.5, 0.5, 0.5]", "Semi-axes of `ellipsoid`.")),
+                    3));
+  k.push_back(sized(positive(key("body[].size", T::number_array, "m", "[1.0, 1.0, 1.0]", "Edge lengths of `box`.")), 3));
+  k.push_back(positive(key("body[].length", T::number, "m", "1.0", "Length of `cylinder` along its local z axis.")));
+  k.push_back(sized(key("body[].center", T::number_array, "m", std::nullopt,
+                        "Position of the body's reference point (generated shapes: their centre; meshes: the file's "
+                        "origin after scaling and rotation)."),
+                    3));
+  k.push_back(sized(key("body[].rotation", T::number_array, "deg", "[0.0, 0.0, 0.0]",
+                        "Rotation about x, then y, then z, applied before translation."),
+                    3));
+  k.push_back(positive(key("body[].scale", T::number, "-", "1.0", "Uniform scale applied to the surface first.")));
+  k.push_back(one_of(key("body[].model", T::string, "-", "\"fixed\"",
+                         "Body dynamics: `fixed`, `prescribed` (motion from velocity keys), `rigid` (6-DOF "
+                         "Newton-Euler), `mpm_solid` (volumetric MPM), `membrane` (MPM shell)."),
+                     {"fixed", "prescribed", "rigid", "mpm_solid", "membrane"}));
+  k.push_back(at_least(key("body[].density", T::number, "kg/m^3", "0.0",
+                           "Solid density rho_s (`rigid`, `mpm_solid`, `membrane`)."),
+                       0.0));
+  k.push_back(sized(key("body[].velocity", T::number_array, "m/s", "[0.0, 0.0, 0.0]",
+                        "Initial (rigid, MPM) or constant prescribed translational velocity."),
+                    3));
+  k.push_back(sized(key("body[].angular_velocity", T::number_array, "rad/s", "[0.0, 0.0, 0.0]",
+                        "Initial or constant prescribed angular velocity about `center`."),
+                    3));
+  k.push_back(sized(key("body[].velocity_function", T::string_array, "m/s", "[\"\", \"\", \"\"]",
+                        "Prescribed velocity components as expressions of t (s), e.g. `\"0.1*sin(2*pi*t)\"`; an "
+                        "empty string keeps the constant value."),
+                    3));
+  k.push_back(sized(key("body[].angular_velocity_function", T::string_array, "rad/s", "[\"\", \"\", \"\"]",
+                        "Prescribed angular velocity components as expressions of t."),
+                    3));
+  k.push_back(key("body[].two_sided", T::boolean, "-", "false",
+                  "Fluid on both sides of the surface (membranes, capsules): each side reconstructed from its own "
+                  "side."));
+  k.push_back(sized(key("body[].fixed_points", T::integer_array, "-", "[]",
+                        "Indices of surface nodes held fixed (MPM bodies)."),
+                    0));
+
+  // [body.material]
+  k.push_back(one_of(key("body[].material.law", T::string, "-", "\"mooney_rivlin\"",
+                         "Constitutive law: `mooney_rivlin` (compressible, paper Eq. 8) or `neo_hookean` (Eq. 9)."),
+                     {"mooney_rivlin", "neo_hookean"}));
+  k.push_back(at_least(key("body[].material.c1", T::number, "Pa", "0.0",
+                           "Mooney-Rivlin C1 in the standard convention W = C1 (I1 - 3) + C2 (I2 - 3); the paper's "
+                           "c1 is C1 / 2."),
+                       0.0));
+  k.push_back(at_least(key("body[].material.c2", T::number, "Pa", "0.0", "Mooney-Rivlin C2 (standard convention)."),
+                       0.0));
+  k.push_back(at_least(key("body[].material.bulk_modulus", T::number, "Pa", "0.0",
+                           "Bulk modulus k of the volumetric term k/2 (J - 1)^2; 0 = 1000 times the shear modulus."),
+                       0.0));
+  k.push_back(at_least(key("body[].material.thickness", T::number, "m", "0.0", "Membrane or shell thickness h0."),
+                       0.0));
+  k.push_back(at_least(key("body[].material.surface_modulus", T::number, "N/m", "0.0",
+                           "Membrane modulus E h of the neo-Hookean capsule law W = (E h / 6)(l1^2 + l2^2 + l3^2 - "
+                           "3)."),
+                       0.0));
+  k.push_back(one_of(key("body[].material.membrane_model", T::string, "-", "\"triangle\"",
+                         "Membrane discretisation: `triangle` (constant-strain triangles) or `edge` (the paper's "
+                         "edge tensions with cotangent widths)."),
+                     {"triangle", "edge"}));
+
+  // [body.mpm]
+  k.push_back(at_least(key("body[].mpm.cell_size", T::number, "m", "0.0",
+                           "Background-grid cell size; 0 = the mean surface edge length."),
+                       0.0));
+  k.push_back(at_least(key("body[].mpm.point_spacing", T::number, "m", "0.0",
+                           "Lattice spacing of interior material points; 0 = half the cell size."),
+                       0.0));
+  k.push_back(between(key("body[].mpm.flip_ratio", T::number, "-", "0.99",
+                          "FLIP fraction of the grid-to-point velocity update (1 = pure FLIP, 0 = PIC)."),
+                      0.0, 1.0));
+  k.push_back(between(key("body[].mpm.cfl", T::number, "-", "0.2",
+                          "Solid time step as a fraction of the elastic-wave crossing time of a cell."),
+                      0.0, 1.0));
+  k.push_back(key("body[].mpm.subcycling", T::boolean, "-", "true",
+                  "Sub-cycle the solid inside a fluid step; off, a fluid step beyond the solid limit is an error."));
+  k.push_back(between(key("body[].mpm.damping", T::number, "-", "0.0",
+                          "Local damping coefficient (quasi-static loading by dynamic relaxation)."),
+                      0.0, 1.0));
+
+  // [body.load]
+  k.push_back(key("body[].load.pressure", T::number, "Pa", "0.0",
+                  "Internal pressure on the surface (inflation), reached at `ramp_time`."));
+  k.push_back(at_least(key("body[].load.ramp_time", T::number, "s", "0.0",
+                           "Linear ramp of the internal pressure from 0; 0 = applied at once."),
+                       0.0));
+
+  // [coupling]
+  k.push_back(one_of(key("coupling.scheme", T::string, "-", "\"strong\"",
+                         "`explicit` (the paper's staggered sequence) or `strong` (sub-iterations with Aitken "
+                         "relaxation)."),
+                     {"explicit", "strong"}));
+  k.push_back(positive(key("coupling.tolerance", T::number, "-", "1e-4",
+                           "Interface residual |r| / |d - d^n| at which the sub-iterations stop.")));
+  k.push_back(at_least(key("coupling.max_iterations", T::integer, "-", "20", "Cap on coupling sub-iterations."), 1));
+  k.push_back(between(key("coupling.relaxation", T::number, "-", "0.3", "First (and fallback) relaxation factor."),
+                      0.0, 1.0));
+  k.push_back(key("coupling.aitken", T::boolean, "-", "true", "Aitken update of the relaxation factor."));
+  k.push_back(key("coupling.predictor", T::boolean, "-", "true",
+                  "Extrapolate the interface to the new time level before the fluid solve."));
+
+  // [output]
+  k.push_back(key("output.dir", T::string, "-", "\"\"", "Output folder; empty = `out/<case.name>/`."));
+  k.push_back(at_least(key("output.field_every", T::integer, "-", "10",
+                           "Write fields (.vts/.pvts, surfaces .vtp, points .vtu) every this many steps; 0 = only "
+                           "the final state."),
+                       0));
+  k.push_back(at_least(key("output.csv_every", T::integer, "-", "1", "Append a row to series.csv every this many "
+                                                                        "steps."),
+                       1));
+  k.push_back(at_least(key("output.checkpoint_every", T::integer, "-", "100",
+                           "Write a checkpoint every this many steps (the last good one is kept); 0 = only at the "
+                           "end and on interruption."),
+                       0));
+  k.push_back(key("output.metrics", T::boolean, "-", "false",
+                  "Also write the grid metrics (Jacobian, face areas) into the field files."));
+
+  // [[monitor]]
+  k.push_back(key("monitor[].name", T::string, "-", std::nullopt, "Monitor name; prefixes its CSV columns."));
+  k.push_back(sized(key("monitor[].position", T::number_array, "m", std::nullopt, "Probe point."), 3));
+  k.push_back(one_of(key("monitor[].quantities", T::string_array, "-", "[\"u\", \"v\", \"w\", \"p\"]",
+                         "Quantities sampled at the probe: velocity components `u`, `v`, `w`, pressure `p`."),
+                     {"u", "v", "w", "p"}));
+  return k;
+}
+
+std::vector<SectionSpec> build_sections() {
+  return {
+      {"case", true, false, "Identity of the run."},
+      {"grid", true, false, "The structured curvilinear grid."},
+      {"fluid", true, false, "Fluid properties and gravity."},
+      {"solver", false, false, "Flow-solver numerics (artificial compressibility, dual time stepping)."},
+      {"time", true, false, "Physical time."},
+      {"boundary", false, false, "Boundary conditions, one sub-table per face."},
+      {"boundary.<face>", false, false, "One face of the grid: `xmin`, `xmax`, `ymin`, `ymax`, `zmin`, `zmax`."},
+      {"boundary.<face>.patch[]", false, true, "Part of a face with its own condition."},
+      {"body[]", false, true, "An immersed body."},
+      {"body[].material", false, false, "The body's material."},
+      {"body[].mpm", false, false, "Material point method numerics."},
+      {"body[].load", false, false, "Prescribed loads."},
+      {"coupling", false, false, "Fluid-structure coupling."},
+      {"output", false, false, "What is written and how often."},
+      {"monitor[]", false, true, "A probe sampled into series.csv."},
+  };
+}
+
+}  // namespace
+
+const std::vector<KeySpec>& case_keys() {
+  static const std::vector<KeySpec> keys = build_keys();
+  return keys;
+}
+
+const std::vector<SectionSpec>& case_sections() {
+  static const std::vector<SectionSpec> s = build_sections();
+  return s;
+}
+
+const KeySpec* find_key(const std::string& p) {
+  for (const auto& k : case_keys())
+    if (k.path == p) return &k;
+  return nullptr;
+}
+
+const SectionSpec* find_section(const std::string& p) {
+  for (const auto& s : case_sections())
+    if (s.path == p) return &s;
+  return nullptr;
+}
+
+const std::vector<std::string>& face_names() {
+  static const std::vector<std::string> f = {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
+  return f;
+}
+
+std::string type_name(const KeySpec& k) {
+  const std::string n = k.length > 0 ? fmt::format("[{}]", k.length) : "[]";
+  switch (k.type) {
+    case T::integer: return "integer";
+    case T::number: return "number";
+    case T::string: return "string";
+    case T::boolean: return "boolean";
+    case T::number_array: return "number" + n;
+    case T::integer_array: return "integer" + n;
+    case T::string_array: return "string" + n;
+  }
+  return "?";
+}
+
+std::string markdown_row(const KeySpec& k) {
+  std::string range;
+  if (k.min && k.max)
+    range = fmt::format(" Range [{}, {}].", *k.min, *k.max);
+  else if (k.min)
+    range = fmt::format(" {} {}.", k.min_exclusive ? "Greater than" : "At least", *k.min);
+  std::string choices;
+  if (!k.choices.empty()) {
+    choices = " One of";
+    for (size_t i = 0; i < k.choices.size(); ++i) choices += fmt::format("{} `{}`", i ? "," : "", k.choices[i]);
+    choices += ".";
+  }
+  return fmt::format("| `{}` | {} | {} | {} | {}{}{} |", k.path, type_name(k), k.unit,
+                     k.def ? "`" + *k.def + "`" : "required", k.doc, range, choices);
+}
+
+int edit_distance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = int(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = int(i);
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+}  // namespace hibmpm

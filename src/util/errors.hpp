@@ -1,0 +1,29 @@
+#pragma once
+// Error kinds that map one-to-one onto the process exit codes of the CLI.
+#include <stdexcept>
+#include <string>
+
+namespace hibmpm {
+
+enum ExitCode : int { kExitOk = 0, kExitBadInput = 2, kExitNumerical = 3, kExitInterrupted = 130 };
+
+/// Bad input from a case file, mesh/grid file or the command line (exit 2).
+/// The message already names the file, line and key where they are known.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A numerical failure detected at run time: NaN/Inf, residual blow-up (exit 3).
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The run was stopped by SIGINT/SIGTERM after writing a checkpoint (exit 130).
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace hibmpm

@@ -1,0 +1,25 @@
+#pragma once
+// Run progress on rank 0: a redrawn bar on a terminal, a plain line every few
+// seconds otherwise (CI logs, pipes), nothing with --quiet.
+#include <chrono>
+#include <string>
+
+namespace hibmpm {
+
+class Progress {
+ public:
+  Progress(bool enabled, double t_end, long long max_steps);
+  /// `fraction` in [0,1]; `detail` is appended (residual, iterations).
+  void update(long long step, double time, double fraction, const std::string& detail);
+  void finish();
+
+ private:
+  bool enabled_, tty_;
+  double t_end_;
+  long long max_steps_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+std::string format_duration(double seconds);
+
+}  // namespace hibmpm

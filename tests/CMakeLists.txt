@@ -1,0 +1,33 @@
+# hibmpm_add_test(NAME SOURCES src... [RANKS n...] [LABELS l...])
+# Builds one GoogleTest program and registers it once per rank count, named
+# NAME for serial and NAME.mpirun=N for parallel runs.
+set(HIBMPM_MPIEXEC ${MPIEXEC_EXECUTABLE})
+set(HIBMPM_MPIEXEC_FLAGS --oversubscribe)
+function(hibmpm_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;RANKS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/test_main.cpp)
+  target_link_libraries(${name} PRIVATE hibmpm GTest::gtest)
+  target_compile_definitions(${name} PRIVATE HIBMPM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  if(NOT T_RANKS)
+    set(T_RANKS 1)
+  endif()
+  foreach(n ${T_RANKS})
+    if(n EQUAL 1)
+      add_test(NAME ${name} COMMAND ${name})
+      set(tname ${name})
+    else()
+      set(tname ${name}.mpirun=${n})
+      add_test(NAME ${tname} COMMAND ${HIBMPM_MPIEXEC} ${HIBMPM_MPIEXEC_FLAGS} -np ${n} $<TARGET_FILE:${name}>)
+    endif()
+    set_tests_properties(${tname} PROPERTIES
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
+      LABELS "${T_LABELS}")
+  endforeach()
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+foreach(dir util grid io fluid app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
