@@ -1,4 +1,5 @@
-# hibmpm_add_test(NAME SOURCES src... [RANKS n...] [LABELS l...])
+# hibmpm_add_test(NAME SOURCES src... [RANKS n...] [LABELS l...]); LABELS slow keeps a
+# test out of the sanitizer pass.
 # Builds one GoogleTest program and registers it once per rank count, named
 # NAME for serial and NAME.mpirun=N for parallel runs.
 set(HIBMPM_MPIEXEC ${MPIEXEC_EXECUTABLE})
@@ -11,6 +12,11 @@ function(hibmpm_add_test name)
   if(NOT T_RANKS)
     set(T_RANKS 1)
   endif()
+  # Everything not marked slow is a unit test, also run by the sanitizer build.
+  set(labels ${T_LABELS})
+  if(NOT "slow" IN_LIST labels)
+    list(APPEND labels unit)
+  endif()
   foreach(n ${T_RANKS})
     if(n EQUAL 1)
       add_test(NAME ${name} COMMAND ${name})
@@ -21,12 +27,12 @@ function(hibmpm_add_test name)
     endif()
     set_tests_properties(${tname} PROPERTIES
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
-      LABELS "${T_LABELS}")
+      LABELS "${labels}")
   endforeach()
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
-foreach(dir util grid io fluid app)
+foreach(dir util grid io fluid solid coupling app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -28,10 +28,12 @@ void Field::copy_from(const Field& other) { std::copy(other.data_, other.data_ +
 void Field::exchange() { exchange({this}); }
 
 void Field::exchange(std::initializer_list<Field*> fields) {
-  for (Field* f : fields)
+  // One field at a time: a DMDA has a single local-to-local scatter, and
+  // PETSc 3.18 refuses a second Begin on it before the first End.
+  for (Field* f : fields) {
     HIBMPM_PETSC(DMLocalToLocalBegin(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
-  for (Field* f : fields)
     HIBMPM_PETSC(DMLocalToLocalEnd(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
+  }
 }
 
 namespace {
@@ -50,7 +52,14 @@ struct NaturalScatter {
 std::vector<double> Field::gather() const {
   DM dm = grid_->dm();
   NaturalScatter s(dm);
-  HIBMPM_PETSC(DMLocalToGlobal(dm, local_.get(), INSERT_VALUES, s.global.get()));
+  // Owned values only. DMLocalToGlobal with INSERT_VALUES would also copy the
+  // ghost entries that wrap onto owned nodes of a periodic axis held by one
+  // rank, and ghosts need not hold valid values.
+  PetscScalar* g = nullptr;
+  HIBMPM_PETSC(VecGetArray(s.global.get(), &g));
+  std::size_t at = 0;  // the global vector holds the owned box, i fastest
+  for_each(grid_->owned(), [&](int i, int j, int k) { g[at++] = (*this)(i, j, k); });
+  HIBMPM_PETSC(VecRestoreArray(s.global.get(), &g));
   HIBMPM_PETSC(DMDAGlobalToNaturalBegin(dm, s.global.get(), INSERT_VALUES, s.natural.get()));
   HIBMPM_PETSC(DMDAGlobalToNaturalEnd(dm, s.global.get(), INSERT_VALUES, s.natural.get()));
   HIBMPM_PETSC(VecScatterBegin(s.scatter.get(), s.natural.get(), s.zero.get(), INSERT_VALUES, SCATTER_FORWARD));

@@ -1,6 +1,7 @@
 #pragma once
 // Index boxes of the structured grid (global node indices, half-open ranges).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // Vec3::cross
 #include <array>
 
 namespace hibmpm {

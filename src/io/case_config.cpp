@@ -108,6 +108,7 @@ CaseConfig build_case_config(const CaseFile& f) {
   g.r_outer = f.number("grid.r_outer");
   g.format = f.string("grid.format");
   g.scale = f.number("grid.scale");
+  g.period = f.vec3("grid.period");
   g.ranks = f.int3("grid.ranks");
   if (!f.string("grid.file").empty()) g.file = std::filesystem::absolute(f.base_dir() / f.string("grid.file"));
   if (g.type == "cartesian") {
@@ -165,8 +166,9 @@ CaseConfig build_case_config(const CaseFile& f) {
     ck.fail(f.where("boundary.xmin.kind"), "the radial direction (i) of an annulus grid cannot be periodic");
 
   // Fluid, solver, time.
-  c.fluid = {f.number("fluid.density"), f.number("fluid.viscosity"), f.vec3("fluid.gravity"),
-             f.number("fluid.reference_length"), f.number("fluid.reference_velocity")};
+  c.fluid = {f.number("fluid.density"),          f.number("fluid.viscosity"),
+             f.vec3("fluid.gravity"),              f.vec3("fluid.body_force"),
+             f.number("fluid.reference_length"),   f.number("fluid.reference_velocity")};
   SolverConfig& s = c.solver;
   s.pseudo_scheme = f.string("solver.pseudo_scheme");
   s.time_scheme = f.string("solver.time_scheme");

@@ -21,6 +21,7 @@ struct GridConfig {
   std::filesystem::path file;  // absolute after resolution
   std::string format;
   double scale = 1.0;
+  Vec3 period = Vec3::Zero();
   Int3 ranks{};
   std::array<bool, 3> periodic{};
 };
@@ -47,6 +48,7 @@ struct FaceConfig {
 struct FluidConfig {
   double density = 1.0, viscosity = 1.0;
   Vec3 gravity = Vec3::Zero();
+  Vec3 body_force = Vec3::Zero();
   double reference_length = 0.0, reference_velocity = 0.0;
 };
 

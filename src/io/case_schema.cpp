@@ -86,6 +86,11 @@ std::vector<KeySpec> build_keys() {
                          "byte order, 32- or 64-bit reals), or `auto` to detect."),
                      {"auto", "ascii", "binary"}));
   k.push_back(positive(key("grid.scale", T::number, "-", "1.0", "Factor applied to Plot3D coordinates to get metres.")));
+  k.push_back(sized(at_least(key("grid.period", T::number_array, "m", "[0.0, 0.0, 0.0]",
+                                 "Plot3D grids: translation across the seam of each periodic index direction, "
+                                 "along that axis; 0 where the grid closes on itself (O-grids)."),
+                             0.0),
+                    3));
   k.push_back(sized(at_least(key("grid.ranks", T::integer_array, "-", "[0, 0, 0]",
                                  "MPI ranks per direction; 0 lets PETSc choose. The product must equal the rank "
                                  "count where all three are given."),
@@ -98,6 +103,10 @@ std::vector<KeySpec> build_keys() {
   k.push_back(sized(key("fluid.gravity", T::number_array, "m/s^2", "[0.0, 0.0, 0.0]",
                         "Gravitational acceleration. The fluid solves for the dynamic pressure (hydrostatics "
                         "removed); bodies feel their net weight (rho_s - rho_f) g V."),
+                    3));
+  k.push_back(sized(key("fluid.body_force", T::number_array, "m/s^2", "[0.0, 0.0, 0.0]",
+                        "Force per unit mass on the fluid, e.g. the mean pressure gradient -dp/dx / rho that "
+                        "drives a periodic channel."),
                     3));
   k.push_back(at_least(key("fluid.reference_length", T::number, "m", "0.0",
                            "Length scale of the internal non-dimensionalisation; 0 = the first body's diameter, else "

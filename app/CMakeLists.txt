@@ -1,0 +1,6 @@
+add_executable(hibmpm_cli main.cpp validation.cpp bench_probes.cpp)
+file(GLOB HIBMPM_VALIDATION_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
+target_sources(hibmpm_cli PRIVATE ${HIBMPM_VALIDATION_CASES})
+target_include_directories(hibmpm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hibmpm_cli PRIVATE hibmpm CLI11::CLI11)
+set_target_properties(hibmpm_cli PROPERTIES OUTPUT_NAME hibmpm RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

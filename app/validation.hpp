@@ -1,0 +1,58 @@
+#pragma once
+// Registered validation cases for `hibmpm validate`. Each case runs its
+// computation and returns result rows; pass/fail is decided here from value
+// and bound, never written by the case.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <mpi.h>
+
+#include "util/json.hpp"
+
+namespace hibmpm {
+
+enum class ValidationMode { quick, full };
+
+struct ValidationRow {
+  std::string metric;
+  double value = 0.0;
+  std::optional<double> reference;
+  std::optional<double> bound;  // nullopt = reported only
+  enum class Sense { at_most, at_least } sense = Sense::at_most;
+  std::string grid;
+  bool pass() const;
+};
+
+struct ValidationContext {
+  ValidationMode mode;
+  std::filesystem::path dir;  // the case's own folder for CSV/PNG
+  MPI_Comm comm;
+};
+
+struct ValidationResult {
+  std::vector<ValidationRow> rows;
+  std::vector<std::filesystem::path> plots;  // PNGs to show in report.md, relative to the output folder
+  std::string notes;                         // one paragraph for report.md
+};
+
+struct ValidationCase {
+  std::string name;
+  std::string description;
+  std::function<ValidationResult(const ValidationContext&)> run;
+};
+
+/// Static registration: `static const bool r = register_validation({...});` in the case's file.
+bool register_validation(ValidationCase c);
+const std::vector<ValidationCase>& validation_cases();
+
+/// Runs the selected cases (all when `names` is empty) and writes results.json and report.md.
+int run_validation(const std::vector<std::string>& names, ValidationMode mode, const std::filesystem::path& out,
+                   MPI_Comm comm);
+
+/// Runs a plotting script from tools/ with Debian's python (it has matplotlib).
+bool run_plot_script(const std::string& script, const std::vector<std::string>& args);
+
+}  // namespace hibmpm

@@ -1,0 +1,1 @@
+target_sources(hibmpm PRIVATE setup.cpp simulation.cpp)

@@ -1,0 +1,416 @@
+#include "coupling/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "coupling/setup.hpp"
+#include "fluid/solver.hpp"
+#include "grid/metrics.hpp"
+#include "io/case_config.hpp"
+#include "io/case_schema.hpp"
+#include "io/checkpoint.hpp"
+#include "io/csv.hpp"
+#include "io/vtk.hpp"
+#include "util/atomic_file.hpp"
+#include "util/errors.hpp"
+#include "util/json.hpp"
+#include "util/progress.hpp"
+#include "util/signals.hpp"
+
+namespace hibmpm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kCheckpointName = "checkpoint.bin";
+constexpr const char* kCaseCopyName = "case.toml";
+constexpr int kSteadyChunk = 50;  // pseudo iterations between progress/checkpoint/signal checks
+
+// Creates the output folder and proves it writable before any work is done.
+void prepare_output_dir(const fs::path& dir, MPI_Comm comm) {
+  std::string problem;
+  if (mpi_rank(comm) == 0) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) {
+      problem = fmt::format("cannot create output folder '{}': {}", dir.string(), ec.message());
+    } else {
+      try {
+        write_file_atomic(dir / ".write-test", "ok\n");
+        fs::remove(dir / ".write-test", ec);
+      } catch (const std::exception&) {
+        problem = fmt::format("output folder '{}' is not writable", dir.string());
+      }
+    }
+  }
+  int len = int(problem.size());
+  MPI_Bcast(&len, 1, MPI_INT, 0, comm);
+  problem.resize(std::size_t(len));
+  MPI_Bcast(problem.data(), len, MPI_CHAR, 0, comm);
+  if (!problem.empty()) throw InputError(problem);
+}
+
+BoundaryKind solver_kind(const FaceCondition& c) {
+  switch (c.kind) {
+    case FaceKind::wall: return BoundaryKind::no_slip;
+    case FaceKind::moving_wall: return BoundaryKind::moving_wall;
+    case FaceKind::inflow: return c.parabolic ? BoundaryKind::inflow_parabolic : BoundaryKind::inflow_uniform;
+    case FaceKind::outflow: return BoundaryKind::outflow;
+    case FaceKind::convective: return BoundaryKind::convective_outflow;
+    case FaceKind::slip: return BoundaryKind::slip;
+    case FaceKind::periodic: return BoundaryKind::periodic;
+  }
+  return BoundaryKind::no_slip;
+}
+
+BoundaryConditions solver_boundaries(const CaseConfig& c, const CaseFile& file, const Scaling& s) {
+  BoundaryConditions b;
+  for (int f = 0; f < 6; ++f) {
+    const FaceConfig& fc = c.faces[f];
+    if (!fc.patches.empty())
+      throw InputError(fmt::format("{}boundary patches are not supported by the flow solver yet; give '{}' one "
+                                   "condition for the whole face",
+                                   file.where(fmt::format("boundary.{}.patch", face_names()[f])),
+                                   "boundary." + face_names()[f]));
+    BoundaryCondition& bc = b.face[f];
+    bc.kind = solver_kind(fc.condition);
+    bc.velocity = fc.condition.velocity / s.velocity;
+    bc.pressure = fc.condition.pressure / s.pressure();
+  }
+  return b;
+}
+
+FluidParams solver_params(const CaseConfig& c, const Scaling& s) {
+  FluidParams p;
+  p.reynolds = s.reynolds(c.fluid.viscosity);
+  p.beta = c.solver.beta;
+  p.body_force = c.fluid.body_force * s.length / (s.velocity * s.velocity);
+  p.eps4_continuity = c.solver.dissipation;
+  p.eps4_momentum = c.solver.momentum_dissipation;
+  p.cfl = c.solver.cfl;
+  p.vnn = c.solver.vnn;
+  p.residual_smoothing = c.solver.residual_smoothing;
+  p.max_pseudo_iterations = c.solver.max_pseudo_iterations;
+  p.tol_divergence = c.solver.div_tol;
+  p.tol_residual_rel = c.solver.rel_tol;
+  p.tol_residual_abs = c.solver.abs_tol;
+  return p;
+}
+
+// A monitor samples the node nearest to its position (owned by one rank).
+struct Probe {
+  std::string name;
+  std::vector<int> components;  // 0 = p, 1..3 = u, v, w
+  Int3 node{0, 0, 0};
+  int owner = 0;
+};
+
+std::vector<Probe> locate_probes(const CaseConfig& c, const Grid& si_grid) {
+  std::vector<Probe> probes;
+  for (const auto& m : c.monitors) {
+    double best = std::numeric_limits<double>::max();
+    Int3 node{0, 0, 0};
+    for_each(si_grid.owned(), [&](int i, int j, int k) {
+      const double d = (si_grid.x(i, j, k) - m.position).squaredNorm();
+      if (d < best) best = d, node = {i, j, k};
+    });
+    struct {
+      double d;
+      int rank;
+    } local{best, mpi_rank(si_grid.comm())}, global{};
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE_INT, MPI_MINLOC, si_grid.comm());
+    MPI_Bcast(node.data(), 3, MPI_INT, global.rank, si_grid.comm());
+    Probe p{m.name, {}, node, global.rank};
+    for (const auto& q : m.quantities) p.components.push_back(q == "p" ? 0 : q == "u" ? 1 : q == "v" ? 2 : 3);
+    probes.push_back(p);
+  }
+  return probes;
+}
+
+class Run {
+ public:
+  Run(const RunOptions& opt, MPI_Comm comm) : comm_(comm), root_(mpi_rank(comm) == 0), resume_(!opt.resume_dir.empty()) {
+    const fs::path case_path = resume_ ? fs::path(opt.resume_dir) / kCaseCopyName : fs::path(opt.case_file);
+    if (resume_ && !fs::exists(case_path))
+      throw InputError(fmt::format("--resume {}: no {} there; is it the output folder of a run?", opt.resume_dir,
+                                   kCaseCopyName));
+    file_ = std::make_unique<CaseFile>(CaseFile::load(case_path, opt.overrides));
+    cfg_ = build_case_config(*file_);
+    if (resume_) cfg_.output.dir = opt.resume_dir;
+    else if (!opt.out_dir.empty()) cfg_.output.dir = opt.out_dir;
+    if (cfg_.body_count > 0)
+      throw InputError(fmt::format("{}immersed bodies are not available in this version of hibmpm (the flow "
+                                   "solver runs without them); remove the [[body]] tables",
+                                   file_->where("body[0].name")));
+    out_ = cfg_.output.dir;
+
+    GridRecipe recipe;
+    try {
+      recipe = make_grid_recipe(cfg_.grid);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}{}", file_->where("grid.type"), e.what()));
+    }
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+    // The scaling needs the domain size: take it from the corner nodes' bounding box.
+    for (int k : {0, recipe.layout.n[2] - 1})
+      for (int j : {0, recipe.layout.n[1] - 1})
+        for (int i : {0, recipe.layout.n[0] - 1}) {
+          const Vec3 x = recipe.map(i, j, k);
+          lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+        }
+    Vec3 extent = hi - lo;
+    for (int d = 0; d < 3; ++d)  // a periodic axis spans its whole period, not just the stored nodes
+      if (recipe.layout.periodic[d]) extent[d] = std::max(extent[d], recipe.layout.period_shift[d].norm());
+    scale_ = choose_scaling(cfg_, extent);
+    try {
+      si_grid_ = std::make_unique<Grid>(comm_, recipe.layout, recipe.map);
+      GridLayout unit = recipe.layout;
+      for (auto& s : unit.period_shift) s /= scale_.length;
+      const double L = scale_.length;
+      grid_ = std::make_unique<Grid>(comm_, unit, [&](int i, int j, int k) { return Vec3(recipe.map(i, j, k) / L); });
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}{}", file_->where("grid.nodes"), e.what()));
+    }
+    prepare_output_dir(out_, comm_);
+    metrics_ = std::make_unique<Metrics>(*grid_);
+    solver_ = std::make_unique<FluidSolver>(*grid_, *metrics_, solver_params(cfg_, scale_),
+                                            solver_boundaries(cfg_, *file_, scale_));
+    probes_ = locate_probes(cfg_, *si_grid_);
+    if (root_ && !resume_) write_file_atomic(out_ / kCaseCopyName, file_->resolved());
+  }
+
+  int execute(bool quiet) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (resume_) restore();
+    else solver_->initialize();
+    std::vector<std::string> columns = {"step", "pseudo_iterations", "residual", "divergence"};
+    for (const auto& p : probes_)
+      for (int c : p.components) columns.push_back(fmt::format("{}.{}", p.name, "puvw"[c]));
+    series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, solver_->time())
+                                                  : CsvSeries(comm_, out_ / "series.csv", columns));
+    writer_ = std::make_unique<StructuredWriter>(*si_grid_, out_ / "fields", "fields");
+    pvd_ = std::make_unique<TimeSeries>(comm_, out_, "fields");
+    if (resume_) replay_pvd();
+    si_fields_ = std::make_unique<FlowState>(*si_grid_, "si_");
+
+    Progress progress(!quiet && root_, cfg_.time.end, cfg_.time.max_steps);
+    if (!resume_) write_fields(solver_->step_count());
+    StepReport last;
+    std::string status = "completed";
+    if (cfg_.time.steady) {
+      status = run_steady(progress, last);
+    } else {
+      status = run_unsteady(progress, last);
+    }
+    progress.finish();
+    if (status != "interrupted" && (cfg_.output.field_every == 0 || solver_->step_count() % cfg_.output.field_every))
+      write_fields(solver_->step_count());
+    save_checkpoint();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_summary(status, last, wall);
+    if (status == "interrupted")
+      throw Interrupted(fmt::format("stopped at step {} (t = {:.6g} s); checkpoint written; continue with `hibmpm "
+                                    "run --resume {}`",
+                                    solver_->step_count(), sim_time(), out_.string()));
+    if (root_ && !quiet)
+      fmt::print(stderr, "{}: {} after {} step(s), t = {:.6g} s, wall {}; results in {}\n", cfg_.name, status,
+                 solver_->step_count(), sim_time(), format_duration(wall), out_.string());
+    return kExitOk;
+  }
+
+ private:
+  double sim_time() const { return solver_->time() * scale_.time(); }
+
+  std::string run_unsteady(Progress& progress, StepReport& last) {
+    const double dt = cfg_.time.dt / scale_.time();
+    const long long total = std::llround(cfg_.time.end / cfg_.time.dt);
+    const long long cap = cfg_.time.max_steps > 0 ? std::min(total, cfg_.time.max_steps) : total;
+    while (solver_->step_count() < cap) {
+      last = solver_->step(dt);
+      total_pseudo_ += last.pseudo_iterations;
+      after_step(last);
+      progress.update(solver_->step_count(), sim_time(), double(solver_->step_count()) / double(cap),
+                      fmt::format("res {:.2e}  div {:.1e}  it {}", last.residual, last.divergence,
+                                  last.pseudo_iterations));
+      if (stop_requested(comm_)) return "interrupted";
+    }
+    return "completed";
+  }
+
+  std::string run_steady(Progress& progress, StepReport& last) {
+    const int budget = cfg_.solver.max_pseudo_iterations;
+    double first = -1.0;
+    while (total_pseudo_ < budget) {
+      last = solver_->solve_steady(std::min(kSteadyChunk, budget - int(total_pseudo_)), 0.0);
+      if (first < 0) first = last.residual0;
+      total_pseudo_ += last.pseudo_iterations;
+      pseudo_step_ += 1;
+      const double drop = first > 0 ? last.residual / first : 0.0;
+      series_->append(sim_time(), sample_row(double(total_pseudo_), last));
+      const double target = std::log(cfg_.solver.rel_tol), now = drop > 0 ? std::log(drop) : target;
+      progress.update(total_pseudo_, sim_time(), std::max(double(total_pseudo_) / budget, now / target),
+                      fmt::format("res {:.2e} (drop {:.1e})  div {:.1e}", last.residual, drop, last.divergence));
+      if (drop <= cfg_.solver.rel_tol && last.divergence <= cfg_.solver.div_tol) {
+        last.converged = true;
+        return "converged";
+      }
+      if (stop_requested(comm_)) return "interrupted";
+    }
+    return "not converged within solver.max_pseudo_iterations";
+  }
+
+  void after_step(const StepReport& r) {
+    const long long n = solver_->step_count();
+    if (n % cfg_.output.csv_every == 0) series_->append(sim_time(), sample_row(double(n), r));
+    if (cfg_.output.field_every > 0 && n % cfg_.output.field_every == 0) write_fields(n);
+    if (cfg_.output.checkpoint_every > 0 && n % cfg_.output.checkpoint_every == 0) save_checkpoint();
+  }
+
+  std::vector<double> sample_row(double step, const StepReport& r) const {
+    std::vector<double> row = {step, double(r.pseudo_iterations), r.residual, r.divergence};
+    const FlowState& q = solver_->state();
+    for (const auto& p : probes_) {
+      for (int c : p.components) {
+        double v = 0.0;
+        if (mpi_rank(comm_) == p.owner)
+          v = q[c](p.node[0], p.node[1], p.node[2]) * (c == 0 ? scale_.pressure() : scale_.velocity);
+        MPI_Bcast(&v, 1, MPI_DOUBLE, p.owner, comm_);
+        row.push_back(v);
+      }
+    }
+    return row;
+  }
+
+  void write_fields(long long step) {
+    const FlowState& q = solver_->state();
+    for (int c = 0; c < 4; ++c) {
+      const double s = c == 0 ? scale_.pressure() : scale_.velocity;
+      const double* src = q[c].data();
+      double* dst = (*si_fields_)[c].data();
+      for (std::size_t o = 0; o < q[c].size(); ++o) dst[o] = s * src[o];
+    }
+    si_fields_->exchange();
+    const auto file = writer_->write(int(step), {{"pressure", si_fields_->p}},
+                                     {{"velocity", {si_fields_->u, si_fields_->v, si_fields_->w}}});
+    pvd_->add(sim_time(), file);
+    outputs_.emplace_back(sim_time(), step);
+  }
+
+  // After a resume the .pvd is rebuilt from the outputs recorded in the checkpoint.
+  void replay_pvd() {
+    for (const auto& [t, n] : outputs_) pvd_->add(t, out_ / "fields" / fmt::format("fields_{:06d}.pvts", n));
+  }
+
+  void save_checkpoint() {
+    Checkpoint c;
+    c.time = solver_->time();
+    c.step = solver_->step_count();
+    const FluidHistory h = solver_->history();
+    c.add("history", {h.dt_prev, h.have_nm1 ? 1.0 : 0.0, double(total_pseudo_), double(pseudo_step_)});
+    const char* names[4] = {"p", "u", "v", "w"};
+    for (int comp = 0; comp < 4; ++comp) {
+      c.add(fmt::format("q.{}", names[comp]), solver_->state()[comp].gather());
+      c.add(fmt::format("qn.{}", names[comp]), solver_->level_n()[comp].gather());
+      c.add(fmt::format("qnm1.{}", names[comp]), solver_->level_nm1()[comp].gather());
+    }
+    std::vector<double> times, steps;
+    for (const auto& [t, n] : outputs_) times.push_back(t), steps.push_back(double(n));
+    c.add("output_times", times);
+    c.add("output_steps", steps);
+    if (root_) write_checkpoint(out_ / kCheckpointName, c);
+  }
+
+  void restore() {
+    const fs::path file = out_ / kCheckpointName;
+    // Every rank reads the (small to moderate) checkpoint; scatter uses rank 0's copy.
+    const Checkpoint c = read_checkpoint(file);
+    const auto& h = c.array("history", file);
+    if (h.size() < 4) throw InputError(fmt::format("checkpoint '{}' has a malformed history", file.string()));
+    FlowState q(*grid_, "r_"), qn(*grid_, "rn_"), qnm1(*grid_, "rnm1_");
+    const char* names[4] = {"p", "u", "v", "w"};
+    const std::size_t expect = std::size_t(grid_->node_count());
+    for (int comp = 0; comp < 4; ++comp) {
+      for (auto [prefix, state] : {std::pair{"q", &q}, std::pair{"qn", &qn}, std::pair{"qnm1", &qnm1}}) {
+        const auto& a = c.array(fmt::format("{}.{}", prefix, names[comp]), file);
+        if (a.size() != expect)
+          throw InputError(fmt::format("checkpoint '{}' holds {} nodes but the case's grid has {}", file.string(),
+                                       a.size(), expect));
+        (*state)[comp].scatter(a);
+      }
+    }
+    solver_->restore(q, qn, qnm1, {h[0], h[1] != 0.0}, c.time, int(c.step));
+    total_pseudo_ = (long long)h[2];
+    pseudo_step_ = (long long)h[3];
+    const auto& times = c.array("output_times", file);
+    const auto& steps = c.array("output_steps", file);
+    for (std::size_t o = 0; o < times.size() && o < steps.size(); ++o)
+      outputs_.emplace_back(times[o], (long long)steps[o]);
+  }
+
+  void write_summary(const std::string& status, const StepReport& last, double wall) {
+    if (!root_) return;
+    Json s = Json::object();
+    s["case"] = cfg_.name;
+    s["description"] = cfg_.description;
+    s["case_file"] = fs::absolute(file_->file()).string();
+    s["hibmpm"] = fmt::format("{} ({})", HIBMPM_VERSION, HIBMPM_GIT_SHA);
+    s["status"] = status;
+    Json grid = Json::object();
+    grid["type"] = cfg_.grid.type;
+    grid["nodes"] = Json::Array{cfg_.grid.nodes[0], cfg_.grid.nodes[1], cfg_.grid.nodes[2]};
+    grid["node_count"] = (double)grid_->node_count();
+    const Int3 rg = grid_->rank_grid();
+    grid["rank_grid"] = Json::Array{rg[0], rg[1], rg[2]};
+    s["grid"] = grid;
+    s["ranks"] = mpi_size(comm_);
+    Json sc = Json::object();
+    sc["length_m"] = scale_.length;
+    sc["velocity_m_per_s"] = scale_.velocity;
+    sc["density_kg_per_m3"] = scale_.density;
+    sc["time_s"] = scale_.time();
+    sc["pressure_Pa"] = scale_.pressure();
+    sc["reynolds"] = scale_.reynolds(cfg_.fluid.viscosity);
+    s["scaling"] = sc;
+    s["steady"] = cfg_.time.steady;
+    s["steps"] = solver_->step_count();
+    s["pseudo_iterations"] = (double)total_pseudo_;
+    s["time_s"] = sim_time();
+    s["wall_s"] = wall;
+    Json m = Json::object();
+    m["residual"] = last.residual;
+    m["divergence"] = last.divergence;
+    m["converged"] = last.converged;
+    s["final"] = m;
+    write_file_atomic(out_ / "summary.json", s.dump() + "\n");
+  }
+
+  MPI_Comm comm_;
+  bool root_, resume_;
+  std::unique_ptr<CaseFile> file_;
+  CaseConfig cfg_;
+  fs::path out_;
+  Scaling scale_;
+  std::unique_ptr<Grid> si_grid_, grid_;
+  std::unique_ptr<Metrics> metrics_;
+  std::unique_ptr<FluidSolver> solver_;
+  std::vector<Probe> probes_;
+  std::unique_ptr<CsvSeries> series_;
+  std::unique_ptr<StructuredWriter> writer_;
+  std::unique_ptr<TimeSeries> pvd_;
+  std::unique_ptr<FlowState> si_fields_;
+  std::vector<std::pair<double, long long>> outputs_;  // (time in s, step) of every field output
+  long long total_pseudo_ = 0, pseudo_step_ = 0;
+};
+
+}  // namespace
+
+int run_case(const RunOptions& options, MPI_Comm comm) {
+  Run run(options, comm);
+  return run.execute(options.quiet);
+}
+
+}  // namespace hibmpm

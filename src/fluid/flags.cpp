@@ -1,0 +1,47 @@
+#include "fluid/flags.hpp"
+
+#include <stdexcept>
+
+#include "grid/grid.hpp"
+
+namespace hibmpm {
+
+NodeFlags::NodeFlags(const Grid& grid) : grid_(&grid), kind_(grid.local_size(), std::uint8_t(NodeKind::fluid)) {
+  const Int3& n = grid.n();
+  for_each(grid.ghosted(), [&](int i, int j, int k) {
+    const int idx[3] = {i, j, k};
+    NodeKind kind = NodeKind::fluid;
+    for (int d = 0; d < 3; ++d) {
+      if (grid.periodic(d)) continue;
+      if (idx[d] < 0 || idx[d] > n[d] - 1) {
+        kind = NodeKind::exterior;
+        break;
+      }
+      if (idx[d] == 0 || idx[d] == n[d] - 1) kind = NodeKind::boundary;
+    }
+    kind_[grid.offset(i, j, k)] = std::uint8_t(kind);
+  });
+}
+
+NodeKind NodeFlags::operator()(int i, int j, int k) const { return NodeKind(kind_[grid_->offset(i, j, k)]); }
+
+void NodeFlags::set(int i, int j, int k, NodeKind kind) {
+  if (kind == NodeKind::boundary || kind == NodeKind::exterior)
+    throw std::invalid_argument("NodeFlags::set: boundary and exterior nodes are fixed by the grid");
+  if (!grid_->owned().contains(i, j, k)) throw std::invalid_argument("NodeFlags::set: node is not owned");
+  auto& f = kind_[grid_->offset(i, j, k)];
+  if (f == std::uint8_t(NodeKind::boundary)) throw std::invalid_argument("NodeFlags::set: domain-boundary node");
+  f = std::uint8_t(kind);
+}
+
+void NodeFlags::exchange() {
+  Field tmp(*grid_, "flags");
+  double* t = tmp.data();
+  for (std::size_t o = 0; o < kind_.size(); ++o) t[o] = kind_[o];
+  tmp.exchange();
+  // Exterior ghosts are not touched by the exchange and keep their kind.
+  for (std::size_t o = 0; o < kind_.size(); ++o)
+    if (kind_[o] != std::uint8_t(NodeKind::exterior)) kind_[o] = static_cast<std::uint8_t>(t[o]);
+}
+
+}  // namespace hibmpm

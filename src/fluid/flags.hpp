@@ -1,0 +1,48 @@
+#pragma once
+// Per-node classification on the ghosted local patch. The residual and the
+// residual smoothing act on fluid nodes only; IB and solid nodes get residual
+// 0 and their values are set externally (later: the IB reconstruction,
+// NUMERICS §2.6-2.8). Domain-boundary nodes are set by the boundary conditions.
+#include <cstdint>
+#include <vector>
+
+#include "grid/index.hpp"
+
+namespace hibmpm {
+
+class Grid;
+
+enum class NodeKind : std::uint8_t {
+  fluid = 0,     // solved
+  ib = 1,        // immersed-boundary node: value reconstructed externally, valid in stencils
+  solid = 2,     // inside a body: never used in a stencil
+  boundary = 3,  // domain-boundary node (index 0 or N-1 in a non-periodic direction): set by the BCs
+  exterior = 4,  // ghost beyond a non-periodic face: never used
+};
+
+class NodeFlags {
+ public:
+  explicit NodeFlags(const Grid& grid);
+
+  const Grid& grid() const { return *grid_; }
+  NodeKind operator()(int i, int j, int k) const;
+  /// Marks an owned node as fluid, ib or solid (boundary/exterior are fixed).
+  void set(int i, int j, int k, NodeKind kind);
+  /// Copies the owners' flags into the ghost layers (after set()).
+  void exchange();
+
+  const std::uint8_t* data() const { return kind_.data(); }
+  bool is_fluid(std::ptrdiff_t o) const { return kind_[o] == std::uint8_t(NodeKind::fluid); }
+  /// Usable in a stencil (fluid, ib or boundary).
+  bool valid(std::ptrdiff_t o) const {
+    const auto k = kind_[o];
+    return k == std::uint8_t(NodeKind::fluid) || k == std::uint8_t(NodeKind::ib) ||
+           k == std::uint8_t(NodeKind::boundary);
+  }
+
+ private:
+  const Grid* grid_;
+  std::vector<std::uint8_t> kind_;
+};
+
+}  // namespace hibmpm

@@ -1,0 +1,84 @@
+#include "fluid/pseudo_time.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fluid/flags.hpp"
+#include "grid/grid.hpp"
+#include "grid/metrics.hpp"
+
+namespace hibmpm {
+
+// NUMERICS §1.6.4 local pseudo-time step
+void local_pseudo_time_step(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
+                            double dt_clip, Field& dtv) {
+  const Grid& g = q.p.grid();
+  dtv.fill(0.0);
+  const double beta = prm.beta;
+  const double inv_cfl = 1.0 / prm.cfl, inv_vnn_re = 1.0 / (prm.vnn * prm.reynolds);
+  const double* __restrict vol = m.volume.data();
+  const double* U = q.u.data();
+  const double* V = q.v.data();
+  const double* W = q.w.data();
+  const double* A[3][3];
+  for (int l = 0; l < 3; ++l)
+    for (int c = 0; c < 3; ++c) A[l][c] = m.node_area[l][c].data();
+  const std::uint8_t* kind = flags.data();
+  double* __restrict out = dtv.data();
+  const Box& ob = g.owned();
+  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+      std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+      for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
+        if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
+        double lam = 0.0, s2 = 0.0;
+        for (int l = 0; l < 3; ++l) {
+          const double ax = A[l][0][o], ay = A[l][1][o], az = A[l][2][o];
+          const double un = ax * U[o] + ay * V[o] + az * W[o];
+          const double a2 = ax * ax + ay * ay + az * az;
+          lam += std::fabs(un) + std::sqrt(un * un + beta * a2);
+          s2 += a2;
+        }
+        const double v = vol[o];
+        double dtau = 1.0 / (lam * inv_cfl / v + s2 * inv_vnn_re / (v * v));
+        dtau = std::min(dtau, dt_clip);
+        out[o] = dtau / v;
+      }
+    }
+}
+
+double residual_smoothing_epsilon(const FluidParams& prm) {
+  if (!prm.residual_smoothing) return 0.0;
+  const double r = prm.cfl / prm.cfl_star;
+  return std::max(0.0, 0.25 * (r * r - 1.0));
+}
+
+// NUMERICS §1.6.5 implicit residual smoothing (Jacobi-iterated, IB-masked)
+void smooth_residual(const NodeFlags& flags, double eps, int sweeps, FlowState& r, FlowState& rhs, FlowState& old) {
+  if (eps <= 0.0 || sweeps <= 0) return;
+  const Grid& g = r.p.grid();
+  const std::ptrdiff_t s0 = g.stride(0), s1 = g.stride(1), s2 = g.stride(2);
+  const double inv_diag = 1.0 / (1.0 + 6.0 * eps);
+  const std::uint8_t* __restrict kind = flags.data();
+  rhs.copy_from(r);
+  const Box& ob = g.owned();
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    r.exchange();  // old iterate with valid ghosts; non-fluid nodes hold 0 (residual mask)
+    old.copy_from(r);
+    for (int c = 0; c < 4; ++c) {
+      const double* __restrict b = rhs[c].data();
+      const double* __restrict x0 = old[c].data();
+      double* __restrict x = r[c].data();
+      for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+        for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+          std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+          for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
+            const double nb = x0[o - s0] + x0[o + s0] + x0[o - s1] + x0[o + s1] + x0[o - s2] + x0[o + s2];
+            x[o] = kind[o] == std::uint8_t(NodeKind::fluid) ? (b[o] + eps * nb) * inv_diag : 0.0;
+          }
+        }
+    }
+  }
+}
+
+}  // namespace hibmpm

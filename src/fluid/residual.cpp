@@ -1,0 +1,121 @@
+#include "fluid/residual.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fluid/dissipation.hpp"
+#include "fluid/flags.hpp"
+#include "grid/grid.hpp"
+#include "grid/metrics.hpp"
+
+namespace hibmpm {
+
+Box interior_box(const Grid& g) {
+  Box b = g.owned();
+  for (int d = 0; d < 3; ++d) {
+    if (g.periodic(d)) continue;
+    b.lo[d] = std::max(b.lo[d], 1);
+    b.hi[d] = std::min(b.hi[d], g.n()[d] - 1);
+    if (b.hi[d] < b.lo[d]) b.hi[d] = b.lo[d];
+  }
+  return b;
+}
+
+namespace {
+
+// Fluxes through all faces of direction l that bound an interior node,
+// scattered as +F to the node below and -F to the node above the face.
+void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const DissipationClosure& closure,
+                            const FluidParams& prm, const FlowState& q, FlowState& r) {
+  const int a = (l + 1) % 3, b = (l + 2) % 3;
+  const std::ptrdiff_t s = g.stride(l), sa = g.stride(a), sb = g.stride(b);
+  const double* __restrict S0 = m.face_area[l][0].data();
+  const double* __restrict S1 = m.face_area[l][1].data();
+  const double* __restrict S2 = m.face_area[l][2].data();
+  const double* __restrict Gl = m.face_g[l][l].data();
+  const double* __restrict Ga = m.face_g[l][a].data();
+  const double* __restrict Gb = m.face_g[l][b].data();
+  const std::uint8_t* __restrict code = closure.code[l].data();
+  const double* __restrict P = q.p.data();
+  const double* __restrict U = q.u.data();
+  const double* __restrict V = q.v.data();
+  const double* __restrict W = q.w.data();
+  double* __restrict Rp = r.p.data();
+  double* __restrict Ru = r.u.data();
+  double* __restrict Rv = r.v.data();
+  double* __restrict Rw = r.w.data();
+  const double beta = prm.beta, inv_re = 1.0 / prm.reynolds;
+  const double e4c = prm.eps4_continuity, e4m = prm.eps4_momentum;
+
+  Box fb = interior_box(g);
+  if (fb.extent(0) <= 0 || fb.extent(1) <= 0 || fb.extent(2) <= 0) return;
+  fb.lo[l] -= 1;
+  for (int k = fb.lo[2]; k < fb.hi[2]; ++k)
+    for (int j = fb.lo[1]; j < fb.hi[1]; ++j) {
+      std::ptrdiff_t o = g.offset(fb.lo[0], j, k);
+      for (int i = fb.lo[0]; i < fb.hi[0]; ++i, ++o) {
+        const std::ptrdiff_t o1 = o + s;
+        // NUMERICS §1.3: face averages and contravariant flux U_f = S_f . v_f
+        const double pm = 0.5 * (P[o] + P[o1]);
+        const double um = 0.5 * (U[o] + U[o1]), vm = 0.5 * (V[o] + V[o1]), wm = 0.5 * (W[o] + W[o1]);
+        const double sx = S0[o], sy = S1[o], sz = S2[o];
+        const double uf = sx * um + sy * vm + sz * wm;
+        const double* mw = kMassFluxWeights[code[o] >> 2];
+        const double uf_mass = sx * (mw[0] * U[o] + mw[1] * U[o1]) + sy * (mw[0] * V[o] + mw[1] * V[o1]) +
+                               sz * (mw[0] * W[o] + mw[1] * W[o1]);
+        // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
+        const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * (sx * sx + sy * sy + sz * sz));
+        const double* c = kDissipationStencil[code[o] & 3];
+        auto delta3 = [&](const double* X) { return c[0] * X[o - s] + c[1] * X[o] + c[2] * X[o1] + c[3] * X[o1 + s]; };
+        // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
+        const double gl = Gl[o], ga = Ga[o], gb = Gb[o];
+        auto viscous = [&](const double* X) {
+          const double dl = X[o1] - X[o];
+          const double da = 0.25 * (X[o + sa] + X[o1 + sa] - X[o - sa] - X[o1 - sa]);
+          const double db = 0.25 * (X[o + sb] + X[o1 + sb] - X[o - sb] - X[o1 - sb]);
+          return inv_re * (gl * dl + ga * da + gb * db);
+        };
+        const double dm = e4m * lam;
+        const double fp = beta * uf_mass + e4c * lam * delta3(P);
+        const double fu = um * uf + pm * sx - viscous(U) + dm * delta3(U);
+        const double fv = vm * uf + pm * sy - viscous(V) + dm * delta3(V);
+        const double fw = wm * uf + pm * sz - viscous(W) + dm * delta3(W);
+        Rp[o] += fp;
+        Ru[o] += fu;
+        Rv[o] += fv;
+        Rw[o] += fw;
+        Rp[o1] -= fp;
+        Ru[o1] -= fu;
+        Rv[o1] -= fv;
+        Rw[o1] -= fw;
+      }
+    }
+}
+
+}  // namespace
+
+// NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f
+void compute_residual(const Metrics& m, const NodeFlags& flags, const DissipationClosure& closure,
+                      const FluidParams& prm, const FlowState& q, FlowState& r) {
+  const Grid& g = q.p.grid();
+  r.fill(0.0);
+  for (int l = 0; l < 3; ++l) accumulate_face_fluxes(l, g, m, closure, prm, q, r);
+  // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
+  const double fx = prm.body_force[0], fy = prm.body_force[1], fz = prm.body_force[2];
+  const double* __restrict vol = m.volume.data();
+  const std::uint8_t* __restrict kind = flags.data();
+  const Box& ob = g.owned();
+  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+      std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+      for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
+        const bool fluid = kind[o] == std::uint8_t(NodeKind::fluid);
+        r.p.data()[o] = fluid ? r.p.data()[o] : 0.0;
+        r.u.data()[o] = fluid ? r.u.data()[o] - vol[o] * fx : 0.0;
+        r.v.data()[o] = fluid ? r.v.data()[o] - vol[o] * fy : 0.0;
+        r.w.data()[o] = fluid ? r.w.data()[o] - vol[o] * fz : 0.0;
+      }
+    }
+}
+
+}  // namespace hibmpm

@@ -1,0 +1,108 @@
+#pragma once
+// FluidSolver: dual time stepping of the artificial-compressibility equations
+// (paper Eq. 1, NUMERICS §1.6): BDF2 in physical time (BDF1 first step),
+// four-stage Runge-Kutta in pseudo time with local steps, point-implicit
+// physical-time term, JST dissipation, implicit residual smoothing, and the
+// per-step convergence test of §1.7.
+#include <memory>
+
+#include "fluid/boundary.hpp"
+#include "fluid/boundary_apply.hpp"
+#include "fluid/dissipation.hpp"
+#include "fluid/flags.hpp"
+#include "fluid/params.hpp"
+#include "fluid/physical_time.hpp"
+#include "fluid/state.hpp"
+
+namespace hibmpm {
+
+class Grid;
+struct Metrics;
+
+struct StepReport {
+  int pseudo_iterations = 0;  // completed pseudo iterations
+  double residual = 0.0;      // ||R*_v / V||_inf at the last iterate (momentum)
+  double residual0 = 0.0;     // the same at the first iterate
+  double divergence = 0.0;    // ||div v||_inf = ||R_p / (beta V)||_inf
+  double update = 0.0;        // ||Q^{m+1} - Q^m||_inf of the last iteration
+  bool converged = false;
+};
+
+/// What a restart needs besides the three state levels.
+struct FluidHistory {
+  double dt_prev = 0.0;   // size of the last physical step (BDF2 variable-step ratio)
+  bool have_nm1 = false;  // level n-1 valid (false: the next step is BDF1)
+};
+
+class FluidSolver {
+ public:
+  FluidSolver(const Grid& grid, const Metrics& metrics, const FluidParams& params, const BoundaryConditions& bcs);
+
+  const Grid& grid() const { return *grid_; }
+  const Metrics& metrics() const { return *metrics_; }
+  FluidParams& params() { return params_; }
+  const FluidParams& params() const { return params_; }
+  /// Boundary data may be changed between steps (e.g. a time-dependent wall velocity).
+  BoundaryConditions& boundaries() { return bcs_; }
+
+  /// Q = (p, u, v, w) at the current time level (owned values are the truth).
+  FlowState& state() { return q_; }
+  const FlowState& state() const { return q_; }
+  const FlowState& level_n() const { return qn_; }
+  const FlowState& level_nm1() const { return qnm1_; }
+
+  /// Node kinds; after changing IB/solid flags call flags_changed().
+  NodeFlags& flags() { return flags_; }
+  void flags_changed();
+
+  /// Call after setting the initial state: exchanges, applies the BCs, and
+  /// makes it the level n of a fresh start (the next step is BDF1).
+  void initialize();
+
+  /// One physical step of size dt, pseudo-iterated to convergence (§1.7).
+  /// Throws NumericalError on NaN/Inf or residual blow-up.
+  StepReport step(double dt);
+
+  /// Pseudo-time iterations of the steady equations (no physical-time term)
+  /// until ||R_v/V|| drops by relative_drop (and div < tol_divergence) or
+  /// max_iterations. The result becomes level n.
+  StepReport solve_steady(int max_iterations, double relative_drop);
+
+  /// Spatial residual R(Q) of the current state (benchmark entry point;
+  /// exchanges ghosts and applies the BCs first).
+  void compute_residual(FlowState& r);
+
+  /// Restart support: the history flags, and restoring all three levels.
+  FluidHistory history() const { return {dt_prev_, have_nm1_}; }
+  void restore(const FlowState& q, const FlowState& qn, const FlowState& qnm1, const FluidHistory& h, double time,
+               int step);
+
+  double time() const { return time_; }
+  void set_time(double t) { time_ = t; }
+  int step_count() const { return steps_; }
+
+ private:
+  struct Norms {
+    double residual = 0.0, divergence = 0.0;
+    Int3 where{0, 0, 0};
+  };
+  StepReport pseudo_iterate(const BdfCoefficients& bdf, int max_iterations, double relative_drop, bool steady);
+  void add_physical_time_term(const BdfCoefficients& bdf, FlowState& r) const;
+  Norms residual_norms(const FlowState& r) const;
+  void check_finite(const Norms& n, double first, int iteration) const;
+
+  const Grid* grid_;
+  const Metrics* metrics_;
+  FluidParams params_;
+  BoundaryConditions bcs_;
+  NodeFlags flags_;
+  DissipationClosure closure_;
+  BoundaryApplier bc_;
+  FlowState q_, qn_, qnm1_, q0_, r_, rhs_, old_;
+  Field dtv_;
+  double time_ = 0.0, dt_prev_ = 0.0;
+  int steps_ = 0;
+  bool have_nm1_ = false;
+};
+
+}  // namespace hibmpm

@@ -1,0 +1,1 @@
+target_sources(hibmpm PRIVATE materials.cpp membrane.cpp surface.cpp material_points.cpp mpm_solver.cpp)

@@ -1,0 +1,11 @@
+# Black-box tests of the hibmpm executable: exit codes, messages, output files.
+# They start hibmpm as a child process, so this program does not initialise MPI itself.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE hibmpm GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE HIBMPM_EXE="$<TARGET_FILE:hibmpm_cli>"
+  HIBMPM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+add_dependencies(test_cli hibmpm_cli)
+add_test(NAME test_cli COMMAND test_cli)
+set_tests_properties(test_cli PROPERTIES
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
+  LABELS "unit")

@@ -1,0 +1,59 @@
+// The case-file schema against its documentation and its own defaults.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "io/case_schema.hpp"
+
+using namespace hibmpm;
+
+namespace {
+// Rows of docs/case-reference.md that document a key: "| `path` | ...".
+std::map<std::string, std::string> documented_rows() {
+  std::ifstream in(std::string(HIBMPM_SOURCE_DIR) + "/docs/case-reference.md");
+  EXPECT_TRUE(in.good()) << "docs/case-reference.md is missing";
+  std::map<std::string, std::string> rows;
+  std::string line;
+  const std::regex key_row(R"(^\| `([^`]+)` \|.*)");
+  std::smatch m;
+  while (std::getline(in, line))
+    if (std::regex_match(line, m, key_row)) rows[m[1]] = line;
+  return rows;
+}
+}  // namespace
+
+TEST(CaseSchema, DocumentationMatchesTheDeclaredKeys) {
+  const auto rows = documented_rows();
+  std::set<std::string> declared;
+  for (const auto& k : case_keys()) {
+    declared.insert(k.path);
+    const auto it = rows.find(k.path);
+    ASSERT_NE(it, rows.end()) << "key " << k.path << " is not documented; add this row to docs/case-reference.md:\n"
+                              << markdown_row(k);
+    EXPECT_EQ(it->second, markdown_row(k)) << "documentation of " << k.path
+                                           << " drifted from the code; the row must read:\n"
+                                           << markdown_row(k);
+  }
+  for (const auto& [path, row] : rows) EXPECT_TRUE(declared.count(path)) << "documented key " << path << " does not exist";
+}
+
+TEST(CaseSchema, KeysAreUniqueAndBelongToDeclaredSections) {
+  std::set<std::string> seen;
+  for (const auto& k : case_keys()) {
+    EXPECT_TRUE(seen.insert(k.path).second) << "duplicate key " << k.path;
+    const auto dot = k.path.rfind('.');
+    ASSERT_NE(dot, std::string::npos) << k.path;
+    EXPECT_NE(find_section(k.path.substr(0, dot)), nullptr) << "section of " << k.path << " is not declared";
+  }
+}
+
+TEST(CaseSchema, EditDistanceSuggestsNearMisses) {
+  EXPECT_EQ(edit_distance("viscosity", "viscosity"), 0);
+  EXPECT_EQ(edit_distance("viscosty", "viscosity"), 1);
+  EXPECT_EQ(edit_distance("nodez", "nodes"), 1);
+  EXPECT_EQ(edit_distance("", "abc"), 3);
+}
