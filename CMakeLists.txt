@@ -29,17 +29,6 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-find_package(Git QUIET)
-set(HIBMPM_GIT_SHA "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE HIBMPM_GIT_SHA
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT HIBMPM_GIT_SHA)
-    set(HIBMPM_GIT_SHA "unknown")
-  endif()
-endif()
-
 add_subdirectory(src)
 add_subdirectory(app)
 

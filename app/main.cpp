@@ -14,6 +14,7 @@
 #include "util/errors.hpp"
 #include "util/json.hpp"
 #include "util/signals.hpp"
+#include "util/version.hpp"
 #include "validation.hpp"
 
 namespace {
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
 
   CLI::App app{"hibmpm: hybrid immersed boundary and material point method for 3D fluid-structure interaction"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(HIBMPM_VERSION) + " (" + HIBMPM_GIT_SHA + ")");
+  app.set_version_flag("--version", std::string(version()) + " (" + git_commit() + ")");
 
   std::string case_file, out_dir, resume_dir, validate_out = "validation";
   std::vector<std::string> sets, validate_cases;

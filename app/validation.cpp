@@ -10,6 +10,7 @@
 #include "util/atomic_file.hpp"
 #include "grid/petsc.hpp"
 #include "util/errors.hpp"
+#include "util/version.hpp"
 
 namespace hibmpm {
 
@@ -59,11 +60,11 @@ int run_validation(const std::vector<std::string>& names, ValidationMode mode, c
   std::filesystem::create_directories(out);
   Json results = Json::object();
   results["mode"] = mode == ValidationMode::quick ? "quick" : "full";
-  results["commit"] = HIBMPM_GIT_SHA;
+  results["commit"] = git_commit();
   results["cases"] = Json::array();
   std::string report = fmt::format("# Validation report ({} mode, commit {})\n\n| case | metric | value | reference "
                                    "| bound | pass | grid | wall (s) |\n|---|---|---|---|---|---|---|---|\n",
-                                   mode == ValidationMode::quick ? "quick" : "full", HIBMPM_GIT_SHA);
+                                   mode == ValidationMode::quick ? "quick" : "full", git_commit());
   std::string details;
   int failures = 0;
   for (const ValidationCase* c : selected) {

@@ -19,6 +19,7 @@
 #include "util/json.hpp"
 #include "util/progress.hpp"
 #include "util/signals.hpp"
+#include "util/version.hpp"
 
 namespace hibmpm {
 
@@ -177,6 +178,7 @@ class Run {
     }
     prepare_output_dir(out_, comm_);
     metrics_ = std::make_unique<Metrics>(*grid_);
+    check_cell_volumes();
     solver_ = std::make_unique<FluidSolver>(*grid_, *metrics_, solver_params(cfg_, scale_),
                                             solver_boundaries(cfg_, *file_, scale_));
     probes_ = locate_probes(cfg_, *si_grid_);
@@ -197,7 +199,7 @@ class Run {
     if (resume_) replay_pvd();
     si_fields_ = std::make_unique<FlowState>(*si_grid_, "si_");
 
-    Progress progress(!quiet && root_, cfg_.time.end, cfg_.time.max_steps);
+    Progress progress(!quiet && root_, cfg_.time.steady ? "iteration" : "step");
     if (!resume_) write_fields(solver_->step_count());
     StepReport last;
     std::string status = "completed";
@@ -224,6 +226,25 @@ class Run {
 
  private:
   double sim_time() const { return solver_->time() * scale_.time(); }
+
+  // A left-handed or folded grid gives non-positive dual-cell volumes: refuse it.
+  void check_cell_volumes() const {
+    struct {
+      double v;
+      int rank;
+    } local{std::numeric_limits<double>::max(), mpi_rank(comm_)}, worst{};
+    Int3 at{0, 0, 0};
+    for_each(grid_->owned(), [&](int i, int j, int k) {
+      if (metrics_->volume(i, j, k) < local.v) local.v = metrics_->volume(i, j, k), at = {i, j, k};
+    });
+    MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE_INT, MPI_MINLOC, comm_);
+    MPI_Bcast(at.data(), 3, MPI_INT, worst.rank, comm_);
+    if (worst.v <= 0.0)
+      throw InputError(fmt::format("{}the grid has a non-positive cell volume at node (i, j, k) = ({}, {}, {}): it "
+                                   "is left-handed or folded there (swap two index directions or fix the grid)",
+                                   file_->where(cfg_.grid.type == "plot3d" ? "grid.file" : "grid.type"), at[0],
+                                   at[1], at[2]));
+  }
 
   std::string run_unsteady(Progress& progress, StepReport& last) {
     const double dt = cfg_.time.dt / scale_.time();
@@ -357,7 +378,7 @@ class Run {
     s["case"] = cfg_.name;
     s["description"] = cfg_.description;
     s["case_file"] = fs::absolute(file_->file()).string();
-    s["hibmpm"] = fmt::format("{} ({})", HIBMPM_VERSION, HIBMPM_GIT_SHA);
+    s["hibmpm"] = fmt::format("{} ({})", version(), git_commit());
     s["status"] = status;
     Json grid = Json::object();
     grid["type"] = cfg_.grid.type;

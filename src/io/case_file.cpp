@@ -10,6 +10,7 @@
 
 #include "io/case_schema.hpp"
 #include "util/errors.hpp"
+#include "util/version.hpp"
 
 namespace hibmpm {
 
@@ -501,7 +502,7 @@ std::string CaseFile::where(const std::string& p) const {
 }
 
 std::string CaseFile::resolved() const {
-  std::string out = fmt::format("# {} resolved with defaults (hibmpm {})\n", file_.string(), HIBMPM_VERSION);
+  std::string out = fmt::format("# {} resolved with defaults (hibmpm {})\n", file_.string(), version());
   for (const auto& s : case_sections()) {
     if (s.path.find('.') != std::string::npos) continue;
     if (s.array) {

@@ -6,14 +6,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string_view>
 
 namespace hibmpm {
 
-Progress::Progress(bool enabled, double t_end, long long max_steps)
+namespace {
+const char* env_or_empty(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+}  // namespace
+
+Progress::Progress(bool enabled, std::string counter)
     : enabled_(enabled),
-      tty_(enabled && ::isatty(STDERR_FILENO)),
-      t_end_(t_end),
-      max_steps_(max_steps),
+      // mpirun hands ranks a pipe, not the terminal: HIBMPM_PROGRESS=bar asks for the bar anyway.
+      tty_(enabled && (::isatty(STDERR_FILENO) || std::string_view(env_or_empty("HIBMPM_PROGRESS")) == "bar")),
+      counter_(std::move(counter)),
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
@@ -31,19 +40,20 @@ void Progress::update(long long step, double time, double fraction, const std::s
   const double since = std::chrono::duration<double>(now - last_).count();
   fraction = std::clamp(fraction, 0.0, 1.0);
   const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : -1.0;
+  const std::string when = counter_ == "step" ? fmt::format("  t = {:.4g} s", time) : std::string();
   if (tty_) {
     if (since < 0.1 && fraction < 1.0) return;
     constexpr int width = 30;
     const int filled = static_cast<int>(fraction * width);
-    std::fprintf(stderr, "\r[%s%s] %3.0f%%  step %lld  t = %.4g s  %s  ETA %s   ",
+    std::fprintf(stderr, "\r[%s%s] %3.0f%%  %s %lld%s  %s  ETA %s   ",
                  std::string(static_cast<size_t>(filled), '#').c_str(),
-                 std::string(static_cast<size_t>(width - filled), '.').c_str(), 100 * fraction, step, time,
-                 detail.c_str(), format_duration(eta).c_str());
+                 std::string(static_cast<size_t>(width - filled), '.').c_str(), 100 * fraction, counter_.c_str(),
+                 step, when.c_str(), detail.c_str(), format_duration(eta).c_str());
     std::fflush(stderr);
   } else {
     if (since < 5.0 && step > 1) return;
-    std::fprintf(stderr, "[%5.1f%%] step %lld  t = %.6g s  %s  elapsed %s  ETA %s\n", 100 * fraction, step, time,
-                 detail.c_str(), format_duration(elapsed).c_str(), format_duration(eta).c_str());
+    std::fprintf(stderr, "[%5.1f%%] %s %lld%s  %s  elapsed %s  ETA %s\n", 100 * fraction, counter_.c_str(), step,
+                 when.c_str(), detail.c_str(), format_duration(elapsed).c_str(), format_duration(eta).c_str());
   }
   last_ = now;
 }

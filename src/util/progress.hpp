@@ -8,15 +8,16 @@ namespace hibmpm {
 
 class Progress {
  public:
-  Progress(bool enabled, double t_end, long long max_steps);
+  /// `counter` names what update() counts ("step", or "iteration" for steady
+  /// runs, which then show no simulated time).
+  Progress(bool enabled, std::string counter);
   /// `fraction` in [0,1]; `detail` is appended (residual, iterations).
   void update(long long step, double time, double fraction, const std::string& detail);
   void finish();
 
  private:
   bool enabled_, tty_;
-  double t_end_;
-  long long max_steps_;
+  std::string counter_;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

@@ -8,7 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include "io/checkpoint.hpp"
 
@@ -155,4 +160,46 @@ TEST(Cli, CorruptCheckpointIsRefused) {
   r = run("run --resume " + dir.string() + " --quiet");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("checksum mismatch"), std::string::npos) << r.output;
+}
+
+TEST(Cli, SigintWritesCheckpointExits130AndResumes) {
+  const fs::path dir = scratch() / "channel_sigint", ref = scratch() / "channel_sigint_ref";
+  fs::remove_all(dir);
+  fs::remove_all(ref);
+  const std::string c = shipped("channel.toml").string();
+  const std::vector<std::string> args = {HIBMPM_EXE, "run", c, "--quiet", "--out", dir.string(),
+                                         "--set", "grid.nodes=[4,4,17]", "--set", "output.checkpoint_every=0",
+                                         "--set", "solver.max_pseudo_iterations=60"};
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  // Interrupt once the run is stepping (its series has rows).
+  for (int wait = 0; wait < 300 && count_lines(dir / "series.csv") < 3; ++wait)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  const long long stopped = hibmpm::read_checkpoint(dir / "checkpoint.bin").step;
+  EXPECT_GT(stopped, 0);
+
+  const std::string target = std::to_string(stopped + 2);
+  Result r = run("run --resume " + dir.string() + " --quiet --set time.max_steps=" + target);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("run " + c + " --quiet --out " + ref.string() +
+          " --set grid.nodes=[4,4,17] --set output.checkpoint_every=0 --set solver.max_pseudo_iterations=60 "
+          "--set time.max_steps=" + target);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto a = hibmpm::read_checkpoint(dir / "checkpoint.bin");
+  const auto b = hibmpm::read_checkpoint(ref / "checkpoint.bin");
+  EXPECT_EQ(a.step, stopped + 2);
+  for (const char* name : {"q.p", "q.u", "q.w"}) EXPECT_EQ(a.array(name, dir), b.array(name, ref)) << name;
 }
