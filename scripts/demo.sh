@@ -10,5 +10,5 @@ ranks="${RANKS:-$(nproc)}"
 progress=auto
 if [ -t 2 ]; then progress=bar; fi
 mpirun --oversubscribe -x HIBMPM_PROGRESS="$progress" -np "$ranks" build/bin/hibmpm run cases/demo.toml "$@"
-/usr/bin/python3 tools/plot_series.py out/demo/series.csv out/demo/convergence.png step residual divergence --log
+/usr/bin/python3 tools/plot_series.py out/demo/series.csv out/demo/convergence.png pseudo_iteration residual divergence --log
 echo "demo: results under out/demo/ (open out/demo/fields.pvd in ParaView; out/demo/convergence.png)"

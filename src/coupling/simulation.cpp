@@ -189,7 +189,9 @@ class Run {
     const auto t0 = std::chrono::steady_clock::now();
     if (resume_) restore();
     else solver_->initialize();
-    std::vector<std::string> columns = {"step", "pseudo_iterations", "residual", "divergence"};
+    // Steady runs count pseudo iterations where unsteady runs count steps.
+    std::vector<std::string> columns = {cfg_.time.steady ? "pseudo_iteration" : "step", "pseudo_iterations",
+                                        "residual", "divergence"};
     for (const auto& p : probes_)
       for (int c : p.components) columns.push_back(fmt::format("{}.{}", p.name, "puvw"[c]));
     series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, solver_->time())
@@ -219,8 +221,10 @@ class Run {
                                     "run --resume {}`",
                                     solver_->step_count(), sim_time(), out_.string()));
     if (root_ && !quiet)
-      fmt::print(stderr, "{}: {} after {} step(s), t = {:.6g} s, wall {}; results in {}\n", cfg_.name, status,
-                 solver_->step_count(), sim_time(), format_duration(wall), out_.string());
+      fmt::print(stderr, "{}: {} after {}, wall {}; results in {}\n", cfg_.name, status,
+                 cfg_.time.steady ? fmt::format("{} pseudo iterations", total_pseudo_)
+                                  : fmt::format("{} step(s), t = {:.6g} s", solver_->step_count(), sim_time()),
+                 format_duration(wall), out_.string());
     return kExitOk;
   }
 

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -27,17 +29,8 @@ bool is_root() {
   return mpi_rank(world()) == 0;
 }
 
-/// A path in an empty directory per test and rank count: the serial and mpirun variants may run at once.
 std::filesystem::path scratch_file(const std::string& name) {
-  const char* tmp = std::getenv("HIBMPM_TEST_TMP");
-  const std::filesystem::path dir = std::filesystem::path(tmp ? tmp : std::filesystem::temp_directory_path()) /
-                                    fmt::format("csv_{}_np{}", name, mpi_size(world()));
-  if (is_root()) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
-  MPI_Barrier(world());
-  return dir / "series.csv";
+  return hibmpm::testing::scratch_dir("csv_" + name, world()) / "series.csv";
 }
 
 /// The file as rank 0 sees it, on every rank (only rank 0 writes, so only its view is defined).

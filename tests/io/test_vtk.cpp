@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -63,17 +65,8 @@ std::vector<double> sample(const std::vector<Linear>& components, const std::vec
   return v;
 }
 
-/// An empty directory per test and rank count: the serial and mpirun variants may run at once.
 std::filesystem::path scratch_dir(const std::string& name) {
-  const char* tmp = std::getenv("HIBMPM_TEST_TMP");
-  const std::filesystem::path dir = std::filesystem::path(tmp ? tmp : std::filesystem::temp_directory_path()) /
-                                    fmt::format("io_{}_np{}", name, mpi_size(world()));
-  if (is_root()) {
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
-  MPI_Barrier(world());
-  return dir;
+  return hibmpm::testing::scratch_dir("io_" + name, world());
 }
 
 /// Runs read_vtk.py on `data` on rank 0; returns its exit status on every rank.
