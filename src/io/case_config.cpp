@@ -3,7 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <regex>
+#include <algorithm>
+#include <cctype>
 
 #include "io/case_schema.hpp"
 #include "util/errors.hpp"
@@ -89,7 +90,10 @@ CaseConfig build_case_config(const CaseFile& f) {
   CaseConfig c;
   c.case_file = f.file();
   c.name = f.string("case.name");
-  if (!std::regex_match(c.name, std::regex("[A-Za-z0-9_.-]+")) || c.name == "." || c.name == "..")
+  const bool name_ok = !c.name.empty() && std::all_of(c.name.begin(), c.name.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+  });
+  if (!name_ok || c.name == "." || c.name == "..")
     ck.fail(f.where("case.name"), fmt::format("'case.name' = \"{}\" must use only letters, digits, '_', '-', '.' "
                                               "(it names the output folder)",
                                               c.name));

@@ -3,7 +3,6 @@
 
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -18,10 +17,11 @@ std::map<std::string, std::string> documented_rows() {
   EXPECT_TRUE(in.good()) << "docs/case-reference.md is missing";
   std::map<std::string, std::string> rows;
   std::string line;
-  const std::regex key_row(R"(^\| `([^`]+)` \|.*)");
-  std::smatch m;
-  while (std::getline(in, line))
-    if (std::regex_match(line, m, key_row)) rows[m[1]] = line;
+  while (std::getline(in, line)) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const auto end = line.find('`', 3);
+    if (end != std::string::npos) rows[line.substr(3, end - 3)] = line;
+  }
   return rows;
 }
 }  // namespace
