@@ -9,3 +9,11 @@ add_test(NAME test_cli COMMAND test_cli)
 set_tests_properties(test_cli PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
   LABELS "unit")
+
+# The quick validation cases, asserting their bounds (exit 1 if a row fails).
+set(HIBMPM_CI_VALIDATION grid_metrics)
+add_test(NAME validate_quick COMMAND hibmpm_cli validate ${HIBMPM_CI_VALIDATION} --quick
+  --out ${CMAKE_BINARY_DIR}/validation-quick)
+set_tests_properties(validate_quick PROPERTIES
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1"
+  LABELS "validation")
