@@ -68,7 +68,8 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
     put(buf, static_cast<std::uint32_t>(name.size()));
     buf += name;
     put(buf, static_cast<std::uint64_t>(values.size()));
-    buf.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
+    if (!values.empty())  // an empty vector's data() may be null
+      buf.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
   }
   put(buf, fnv1a64(buf.data(), buf.size()));
   AtomicFile out(file);
@@ -104,7 +105,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     const auto n = r.get<std::uint64_t>();
     const std::string raw = r.bytes(n * sizeof(double));
     std::vector<double> values(n);
-    std::memcpy(values.data(), raw.data(), raw.size());
+    if (n > 0) std::memcpy(values.data(), raw.data(), raw.size());
     c.add(std::move(name), std::move(values));
   }
   return c;
