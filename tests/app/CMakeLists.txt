@@ -11,7 +11,8 @@ set_tests_properties(test_cli PROPERTIES
   LABELS "unit")
 
 # The quick validation cases, asserting their bounds (exit 1 if a row fails).
-set(HIBMPM_CI_VALIDATION grid_metrics)
+# cavity_re100 and cavity_re1000 do not pass at quick resolution yet (docs/validation.md).
+set(HIBMPM_CI_VALIDATION grid_metrics tgv_uniform tgv_curvilinear couette_polar poiseuille)
 add_test(NAME validate_quick COMMAND hibmpm_cli validate ${HIBMPM_CI_VALIDATION} --quick
   --out ${CMAKE_BINARY_DIR}/validation-quick)
 set_tests_properties(validate_quick PROPERTIES
