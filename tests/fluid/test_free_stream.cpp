@@ -39,7 +39,8 @@ TEST(FluidFreeStream, UniformFlowOnRandomGridHasRoundOffResidual) {
   p.eps4_continuity = 1.0 / 32.0;
   p.eps4_momentum = 1.0 / 64.0;
   const GridRecipe recipe = random_periodic_grid(12, 0.25);
-  auto c = test::make_case(PETSC_COMM_WORLD, recipe, p, BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::periodic));
+  auto c = test::make_flow_case(PETSC_COMM_WORLD, recipe, p,
+                               BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::periodic));
   const std::array<double, 4> q0{0.3, 1.0, -0.5, 0.25};
   test::set_initial(c, [&](const Vec3&) { return q0; });
   EXPECT_LT(c.metrics->gcl_defect(), 1e-13);
