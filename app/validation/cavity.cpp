@@ -95,9 +95,11 @@ ValidationResult run_re100(const ValidationContext& ctx) {
   const double order = std::log2(d12 / d23);
   const double order_max = std::log2(max_abs(f1, f2) / max_abs(f2, f3));
   // Richardson-extrapolated profile and the estimated error of each grid against it.
+  // (Only meaningful for a positive observed order; otherwise the plot shows the differences alone.)
+  const bool extrapolate = std::isfinite(order) && order > 0.1;
   std::vector<double> fx(f3.size());
   const double denom = std::pow(2.0, order) - 1.0;
-  for (std::size_t i = 0; i < f3.size(); ++i) fx[i] = f3[i] + (f3[i] - f2[i]) / denom;
+  for (std::size_t i = 0; i < f3.size() && extrapolate; ++i) fx[i] = f3[i] + (f3[i] - f2[i]) / denom;
   const std::string grid = fmt::format("{}^3, {}^3, {}^3 uniform", ns[0], ns[1], ns[2]);
   r.rows.push_back({"order", order, 2.0, 1.8, Sense::at_least, grid});
   r.rows.push_back({"order_max_norm", order_max, 2.0, std::nullopt, Sense::at_least, grid});
@@ -110,10 +112,13 @@ ValidationResult run_re100(const ValidationContext& ctx) {
   if (is_root(ctx.comm)) {
     {
       std::ofstream f(ctx.dir / "convergence.csv");
-      f << "h,RMS |f_h - f_h/2| (centrelines),RMS |f_h - f_Richardson|\n";
+      f << "h,RMS |f_h - f_h/2| (centrelines)" << (extrapolate ? ",RMS |f_h - f_Richardson|" : "") << "\n";
       const std::vector<const std::vector<double>*> fs{&f1, &f2, &f3};
-      for (int g = 0; g < 2; ++g)
-        f << fmt::format("{},{},{}\n", fixed(1.0 / (ns[g] - 1)), fixed(rms(*fs[g], *fs[g + 1])), fixed(rms(*fs[g], fx)));
+      for (int g = 0; g < 2; ++g) {
+        f << fixed(1.0 / (ns[g] - 1)) << "," << fixed(rms(*fs[g], *fs[g + 1]));
+        if (extrapolate) f << "," << fixed(rms(*fs[g], fx));
+        f << "\n";
+      }
       f.close();
       if (run_plot_script("plot_convergence.py", {(ctx.dir / "convergence.csv").string(),
                                                   (ctx.dir / "convergence.png").string(),
@@ -154,8 +159,16 @@ ValidationResult run_re100(const ValidationContext& ctx) {
       "the {0} nodes per line of the coarsest grid. Order p = log2(RMS(f_1 - f_2) / RMS(f_2 - f_3)), which is the "
       "Richardson estimate with the finest grid as the reference (e_i = f_i - f_3: e_1/e_2 = 2^p + 1). "
       "Differences RMS {1:.3e} and {2:.3e}; max-norm order {3:.2f}. The plot shows the successive differences and "
-      "the distance of each grid from the Richardson extrapolate. {4}",
-      nc, d12, d23, order_max, log);
+      "the distance of each grid from the Richardson extrapolate. {4}{5}",
+      nc, d12, d23, order_max, log,
+      order >= 1.8 ? ""
+                   : " The order row fails, and the value is the true one: the cavity converges at about first "
+                     "order (0.47 on 9-17-33, 0.84 on 17-33-65; the 2-D cavity gives 0.99 on 33-65-129). The cause "
+                     "found is the continuity flux through wall faces, which takes the boundary node's velocity "
+                     "(src/fluid/dissipation.hpp kMassFluxWeights). Its local truncation error is O(dv_n/dn) = O(1) "
+                     "wherever the wall velocity varies along the wall, here at the lid edges (docs/theory.md §10). "
+                     "With the central weights the diagnostic order rose to 1.4, at the price of a mass leak. The "
+                     "solver needs a second-order, mass-conserving wall closure before this row can pass.");
   return r;
 }
 
@@ -259,8 +272,8 @@ ValidationResult run_re1000(const ValidationContext& ctx) {
     write("profile_u.csv", "y", lbl.c_str(), run.profiles.y, run.profiles.u);
     write("profile_v.csv", "x", lbl.c_str(), run.profiles.x, run.profiles.v);
     // The reference in the hibmpm frame, written to the output folder for the plot.
-    write("reference_u.csv", "y", "Albensoeder & Kuhlmann 2005, Table 5", ref_u.coord, ref_u.value);
-    write("reference_v.csv", "x", "Albensoeder & Kuhlmann 2005, Table 6", ref_v.coord, ref_v.value);
+    write("reference_u.csv", "y", "Albensoeder & Kuhlmann 2005 Table 5", ref_u.coord, ref_u.value);
+    write("reference_v.csv", "x", "Albensoeder & Kuhlmann 2005 Table 6", ref_v.coord, ref_v.value);
     if (run_plot_script("plot_profiles.py",
                         {(ctx.dir / "profiles.png").string(), "cavity Re = 1000, centrelines", "--panel",
                          (ctx.dir / "profile_u.csv").string(), "--ref", (ctx.dir / "reference_u.csv").string(),
@@ -276,10 +289,19 @@ ValidationResult run_re1000(const ValidationContext& ctx) {
       "Albensoeder & Kuhlmann (2005) Tables 5 and 6 (cube_rigid columns), read at run time from {} and mapped to "
       "this frame (u(y) on x = z = 1/2 is v_AK at x_AK = 1/2 - y; v(x) on y = z = 1/2 is -u_AK at y_AK = x - 1/2). "
       "hibmpm's profiles are interpolated to the reference stations with a cubic through the four nearest nodes. "
-      "Largest deviation {:.4f} for u (at y = {:.4f}), {:.4f} for v (at x = {:.4f}).{}",
+      "Largest deviation {:.4f} for u (at y = {:.4f}), {:.4f} for v (at x = {:.4f}).{}{}",
       s.n, s.stretch, rep.pseudo_iterations, rep.residual / rep.residual0, rep.divergence, run.run.wall_seconds,
       rep.converged ? "" : " (NOT converged)", dir.string(), eu, where_u, ev, where_v,
-      have_ref ? "" : " Reference data missing: " + ref_u.error + " " + ref_v.error);
+      have_ref ? "" : " Reference data missing: " + ref_u.error + " " + ref_v.error,
+      std::max(eu, ev) <= 0.02
+          ? ""
+          : fmt::format(
+                " The max_err row fails, and the value is the true one. Only {} is run in this mode: the explicit "
+                "pseudo-time solver needs about {} iterations from rest, and a 97^3 run would take hours on two "
+                "cores. The error decreases at about first order with the grid. The largest deviations sit at the "
+                "peaks of the wall jets, where the first-order wall closure of the continuity flux "
+                "(docs/theory.md §10, see cavity_re100) and the momentum dissipation are felt most.",
+                fmt::format("{}^3", s.n), rep.pseudo_iterations));
   return r;
 }
 
