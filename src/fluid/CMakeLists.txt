@@ -1,1 +1,1 @@
-target_sources(hibmpm PRIVATE state.cpp flags.cpp dissipation.cpp residual.cpp pseudo_time.cpp boundary.cpp solver.cpp verification.cpp)
+target_sources(hibmpm PRIVATE state.cpp flags.cpp dissipation.cpp residual.cpp pseudo_time.cpp level.cpp multigrid.cpp boundary.cpp solver.cpp verification.cpp)

@@ -144,13 +144,22 @@ void BoundaryApplier::apply_face(int f, const BoundaryCondition& bc, const BdfCo
   double* X[3] = {q.u.data(), q.v.data(), q.w.data()};
   const double* xc[3] = {g.coord(0).data(), g.coord(1).data(), g.coord(2).data()};
   auto pos = [&](std::ptrdiff_t o) { return Vec3(xc[0][o], xc[1][o], xc[2][o]); };
-  // Second-order one-sided condition dA/dn = grad at the boundary node o along
+  // Second-order one-sided condition dA/dn = 0 at the boundary node o along
   // the grid line into the domain, for non-uniform spacing h1 = |x1 - x0|,
-  // h2 = |x2 - x0| (uniform: A0 = (4 A1 - A2)/3 - 2 h grad / 3).
-  auto extrap = [&](double* a, std::ptrdiff_t o, double grad = 0.0) {
+  // h2 = |x2 - x0| (uniform: A0 = (4 A1 - A2)/3).
+  auto extrap = [&](double* a, std::ptrdiff_t o) {
     const double h1 = (pos(o + in) - pos(o)).norm(), h2 = (pos(o + 2 * in) - pos(o)).norm();
     const double c1 = h2 / (h1 * (h2 - h1)), c2 = h1 / (h2 * (h2 - h1)), c0 = (h1 + h2) / (h1 * h2);
-    a[o] = (c1 * a[o + in] - c2 * a[o + 2 * in] - grad) / c0;
+    a[o] = (c1 * a[o + in] - c2 * a[o + 2 * in]) / c0;
+  };
+  // Pressure at boundaries with a prescribed velocity: linear extrapolation
+  // along the grid line, A0 = A1 + (A1 - A2) h1 / (h2 - h1). Its value error is
+  // O(h^2) whatever dp/dn is; a zero-gradient condition there is off by
+  // O(h dp/dn) and puts an O(1) error into the pressure gradient of the first
+  // interior node, which made the lid-driven cavity first order (docs/theory.md §9).
+  auto extrap_linear = [&](double* a, std::ptrdiff_t o) {
+    const double h1 = (pos(o + in) - pos(o)).norm(), h2 = (pos(o + 2 * in) - pos(o)).norm();
+    a[o] = a[o + in] + (a[o + in] - a[o + 2 * in]) * h1 / (h2 - h1);
   };
   for_each(fb, [&](int i, int j, int k) {
     const std::ptrdiff_t o = g.offset(i, j, k);
@@ -158,26 +167,22 @@ void BoundaryApplier::apply_face(int f, const BoundaryCondition& bc, const BdfCo
       case BoundaryKind::periodic: return;
       case BoundaryKind::no_slip:
         for (int c = 0; c < 3; ++c) X[c][o] = 0.0;
-        extrap(P, o);
+        extrap_linear(P, o);
         return;
       case BoundaryKind::moving_wall: {
-        const Vec3 r = pos(o) - bc.center, om = bc.angular_velocity;
-        const Vec3 vw = bc.velocity + om.cross(r);
+        const Vec3 vw = bc.velocity + bc.angular_velocity.cross(pos(o) - bc.center);
         for (int c = 0; c < 3; ++c) X[c][o] = vw[c];
-        // dp/dn = -a_w . n with the centripetal wall acceleration omega x (omega x r)
-        // (steady rotation; a changing translation velocity is not included).
-        const Vec3 n_in = (pos(o + in) - pos(o)).normalized();
-        extrap(P, o, -om.cross(om.cross(r)).dot(n_in));
+        extrap_linear(P, o);
         return;
       }
       case BoundaryKind::inflow_uniform:
         for (int c = 0; c < 3; ++c) X[c][o] = bc.velocity[c];
-        extrap(P, o);
+        extrap_linear(P, o);
         return;
       case BoundaryKind::inflow_parabolic: {
         const double s = profile_[f]->data()[o];
         for (int c = 0; c < 3; ++c) X[c][o] = s * bc.velocity[c];
-        extrap(P, o);
+        extrap_linear(P, o);
         return;
       }
       case BoundaryKind::outflow:

@@ -34,14 +34,7 @@ void DissipationClosure::build(const NodeFlags& flags, const BoundaryConditions&
     for_each(b, [&](int i, int j, int k) {
       const auto o = g.offset(i, j, k);
       const int idx[3] = {i, j, k};
-      if (!g.periodic(l) && wall_lo && idx[l] == 0) {
-        c[o] = 3 | (1 << 2);
-        return;
-      }
-      if (!g.periodic(l) && wall_hi && idx[l] + 1 == last) {
-        c[o] = 3 | (2 << 2);
-        return;
-      }
+      if (!g.periodic(l) && ((wall_lo && idx[l] == 0) || (wall_hi && idx[l] + 1 == last))) return;
       if (!flags.valid(o) || !flags.valid(o + s) || (body(o) && body(o + s))) return;
       const bool lo_missing = !flags.valid(o - s), hi_missing = !flags.valid(o + 2 * s);
       c[o] = static_cast<std::uint8_t>((lo_missing ? 1 : 0) | (hi_missing ? 2 : 0));

@@ -29,19 +29,11 @@ inline constexpr double kDissipationStencil[4][4] = {
     {0.0, 0.0, 0.0, 0.0},    // 3: no dissipation through this face
 };
 
-/// Weights of (W_p, W_{p+1}) in the continuity flux U_f = S . (w0 v_p + w1 v_{p+1}),
-/// indexed by code >> 2: faces between an interior node and the boundary node
-/// of a wall, slip or inflow face carry the boundary node's mass flux (zero for
-/// walls), so that the continuity equations of the interior nodes telescope to
-/// the prescribed boundary flux and a closed domain has no pressure drift
-/// (the compatibility condition holds discretely).
-inline constexpr double kMassFluxWeights[3][2] = {{0.5, 0.5}, {1.0, 0.0}, {0.0, 1.0}};
-
 /// Closure code of every face (direction l, face p + 1/2 e_l stored at p),
 /// derived from the node flags; rebuilt whenever the flags change.
 struct DissipationClosure {
   std::array<std::vector<std::uint8_t>, 3> code;
-  /// bits 0-1: dissipation stencil row; bits 2-3: mass-flux weights row.
+  /// Row of kDissipationStencil.
   void build(const NodeFlags& flags, const BoundaryConditions& bcs);  // NUMERICS §1.5.2
 };
 

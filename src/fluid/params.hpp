@@ -22,6 +22,8 @@ struct FluidParams {
   bool residual_smoothing = false;         // IRS §1.6.5
   double cfl_star = 2.8;                   // unsmoothed CFL limit in epsilon = max(0, ((CFL/CFL*)^2 - 1)/4)
   int irs_sweeps = 2;                      // Jacobi sweeps of the smoothing operator
+  int multigrid_levels = 1;                // FAS levels including the finest (1: the paper's single grid)
+  int multigrid_cycle = 1;                 // coarse visits per level: 1 V-cycle, 2 W-cycle
 
   // Convergence per physical step (§1.7)
   bool extrapolate_guess = true;           // start the pseudo iterations from Q^n + (dt/dt_prev)(Q^n - Q^{n-1})

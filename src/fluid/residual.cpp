@@ -60,12 +60,9 @@ void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const Dissip
         const double um = 0.5 * (U[o] + U[o1]), vm = 0.5 * (V[o] + V[o1]), wm = 0.5 * (W[o] + W[o1]);
         const double sx = S0[o], sy = S1[o], sz = S2[o];
         const double uf = sx * um + sy * vm + sz * wm;
-        const double* mw = kMassFluxWeights[code[o] >> 2];
-        const double uf_mass = sx * (mw[0] * U[o] + mw[1] * U[o1]) + sy * (mw[0] * V[o] + mw[1] * V[o1]) +
-                               sz * (mw[0] * W[o] + mw[1] * W[o1]);
         // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
         const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * (sx * sx + sy * sy + sz * sz));
-        const double* c = kDissipationStencil[code[o] & 3];
+        const double* c = kDissipationStencil[code[o]];
         auto delta3 = [&](const double* X) { return c[0] * X[o - s] + c[1] * X[o] + c[2] * X[o1] + c[3] * X[o1 + s]; };
         // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
         const double gl = Gl[o], ga = Ga[o], gb = Gb[o];
@@ -76,7 +73,7 @@ void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const Dissip
           return inv_re * (gl * dl + ga * da + gb * db);
         };
         const double dm = e4m * lam;
-        const double fp = beta * uf_mass + e4c * lam * delta3(P);
+        const double fp = beta * uf + e4c * lam * delta3(P);
         const double fu = um * uf + pm * sx - viscous(U) + dm * delta3(U);
         const double fv = vm * uf + pm * sy - viscous(V) + dm * delta3(V);
         const double fw = wm * uf + pm * sz - viscous(W) + dm * delta3(W);
@@ -116,6 +113,28 @@ void compute_residual(const Metrics& m, const NodeFlags& flags, const Dissipatio
         r.w.data()[o] = fluid ? r.w.data()[o] - vol[o] * fz : 0.0;
       }
     }
+}
+
+void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, FlowState& r) {
+  const Grid& g = r.p.grid();
+  const double* __restrict vol = m.volume.data();
+  const std::uint8_t* __restrict kind = flags.data();
+  double* __restrict rp = r.p.data();
+  const Box& ob = g.owned();
+  double local[2] = {0.0, 0.0}, sum[2];
+  for_each(ob, [&](int i, int j, int k) {
+    const auto o = g.offset(i, j, k);
+    if (kind[o] != std::uint8_t(NodeKind::fluid)) return;
+    local[0] += rp[o];
+    local[1] += vol[o];
+  });
+  MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, g.comm());
+  if (!(sum[1] > 0.0)) return;
+  const double mean = sum[0] / sum[1];
+  for_each(ob, [&](int i, int j, int k) {
+    const auto o = g.offset(i, j, k);
+    if (kind[o] == std::uint8_t(NodeKind::fluid)) rp[o] -= vol[o] * mean;
+  });
 }
 
 }  // namespace hibmpm

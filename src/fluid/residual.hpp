@@ -23,4 +23,12 @@ Box interior_box(const Grid& grid);
 void compute_residual(const Metrics& metrics, const NodeFlags& flags, const DissipationClosure& closure,
                       const FluidParams& params, const FlowState& q, FlowState& r);
 
+/// Compatibility correction of a closed domain (no face fixes the pressure):
+/// the continuity residuals sum to beta times the net mass flux through the
+/// wall faces, which the central face flux makes O(h^2) but not zero, so the
+/// singular pressure problem has no steady solution and the pressure level
+/// drifts. Subtracting the volume-weighted mean, R_p -= V (sum R_p / sum V)
+/// over the fluid nodes, projects R_p onto the compatible range. Collective.
+void remove_mass_imbalance(const Metrics& metrics, const NodeFlags& flags, FlowState& r);
+
 }  // namespace hibmpm

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <limits>
 
-#include "fluid/pseudo_time.hpp"
-#include "fluid/residual.hpp"
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
 #include "util/errors.hpp"
@@ -16,47 +14,39 @@ namespace hibmpm {
 
 FluidSolver::FluidSolver(const Grid& grid, const Metrics& metrics, const FluidParams& params,
                          const BoundaryConditions& bcs)
-    : grid_(&grid),
-      metrics_(&metrics),
-      params_(params),
-      bcs_(bcs),
-      flags_(grid),
-      bc_(grid, metrics, bcs),
-      q_(grid, ""),
-      qn_(grid, "n_"),
-      qnm1_(grid, "nm1_"),
-      q0_(grid, "stage0_"),
-      r_(grid, "R_"),
-      rhs_(grid, "irs_rhs_"),
-      old_(grid, "irs_old_"),
-      dtv_(grid, "dtau_over_volume") {
+    : grid_(&grid), metrics_(&metrics), params_(params), bcs_(bcs), fine_(grid, metrics, bcs) {
   if (!(params_.reynolds > 0.0) || !(params_.beta > 0.0) || !(params_.cfl > 0.0) || !(params_.vnn > 0.0))
     throw InputError("fluid parameters: reynolds, beta, cfl and vnn must be positive");
-  closure_.build(flags_, bcs_);
+  if (params_.multigrid_levels < 1 || params_.multigrid_cycle < 1 || params_.multigrid_cycle > 2)
+    throw InputError("fluid parameters: multigrid_levels must be >= 1 and multigrid_cycle 1 (V) or 2 (W)");
+  if (params_.multigrid_levels > 1) {
+    mg_ = std::make_unique<Multigrid>(grid, bcs_, params_.multigrid_levels);
+    if (mg_->level_count() == 1) mg_.reset();
+  }
 }
 
 void FluidSolver::flags_changed() {
-  flags_.exchange();
-  closure_.build(flags_, bcs_);
+  fine_.flags.exchange();
+  fine_.flags_changed(bcs_);
+  if (mg_) mg_->restrict_flags(fine_, bcs_);
 }
 
 void FluidSolver::initialize() {
-  q_.exchange();
-  bc_.apply(bcs_, BdfCoefficients{}, nullptr, nullptr, q_);
-  qn_.copy_from(q_);
-  qnm1_.copy_from(q_);
+  fine_.apply_boundaries(bcs_, PseudoProblem{});
+  fine_.qn.copy_from(fine_.q);
+  fine_.qnm1.copy_from(fine_.q);
   have_nm1_ = false;
   dt_prev_ = 0.0;
 }
 
 void FluidSolver::restore(const FlowState& q, const FlowState& qn, const FlowState& qnm1, const FluidHistory& h,
                           double time, int step) {
-  q_.copy_from(q);
-  qn_.copy_from(qn);
-  qnm1_.copy_from(qnm1);
-  q_.exchange();
-  qn_.exchange();
-  qnm1_.exchange();
+  fine_.q.copy_from(q);
+  fine_.qn.copy_from(qn);
+  fine_.qnm1.copy_from(qnm1);
+  fine_.q.exchange();
+  fine_.qn.exchange();
+  fine_.qnm1.exchange();
   dt_prev_ = h.dt_prev;
   have_nm1_ = h.have_nm1 && h.dt_prev > 0.0;
   time_ = time;
@@ -64,32 +54,9 @@ void FluidSolver::restore(const FlowState& q, const FlowState& qn, const FlowSta
 }
 
 void FluidSolver::compute_residual(FlowState& r) {
-  q_.exchange();
-  bc_.apply(bcs_, BdfCoefficients{}, nullptr, nullptr, q_);
-  hibmpm::compute_residual(*metrics_, flags_, closure_, params_, q_, r);
-}
-
-// NUMERICS §1.6.1 BDF2 physical-time term V (a0 Q + a1 Q^n + a2 Q^{n-1}), momentum only (I_0).
-// With the point-implicit treatment (§1.6.3) the a0 part is taken at the stage start Q^(0).
-void FluidSolver::add_physical_time_term(const BdfCoefficients& bdf, FlowState& r) const {
-  const Grid& g = *grid_;
-  const FlowState& x = params_.point_implicit ? q0_ : q_;
-  const double* __restrict vol = metrics_->volume.data();
-  const std::uint8_t* __restrict kind = flags_.data();
-  const Box& ob = g.owned();
-  for (int c = 1; c < 4; ++c) {
-    double* __restrict rc = r[c].data();
-    const double* __restrict xc = x[c].data();
-    const double* __restrict xn = qn_[c].data();
-    const double* __restrict xm = qnm1_[c].data();
-    for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-        std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-        for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o)
-          if (kind[o] == std::uint8_t(NodeKind::fluid))
-            rc[o] += vol[o] * (bdf.a0 * xc[o] + bdf.a1 * xn[o] + bdf.a2 * xm[o]);
-      }
-  }
+  const PseudoProblem steady{};
+  fine_.apply_boundaries(bcs_, steady);
+  fine_.residual(params_, steady, false, r);
 }
 
 // NUMERICS §1.7 norms: ||R*_v / V||_inf and ||div v||_inf = ||R_p / (beta V)||_inf
@@ -100,7 +67,7 @@ FluidSolver::Norms FluidSolver::residual_norms(const FlowState& r) const {
   Int3 where{0, 0, 0};
   for_each(g.owned(), [&](int i, int j, int k) {
     const auto o = g.offset(i, j, k);
-    if (!flags_.is_fluid(o)) return;
+    if (!fine_.flags.is_fluid(o)) return;
     double rv = std::max({std::fabs(r.u.data()[o]), std::fabs(r.v.data()[o]), std::fabs(r.w.data()[o])}) / vol[o];
     double dv = std::fabs(r.p.data()[o]) / (params_.beta * vol[o]);
     if (!std::isfinite(rv) || !std::isfinite(dv)) rv = dv = std::numeric_limits<double>::infinity();
@@ -139,94 +106,54 @@ void FluidSolver::check_finite(const Norms& n, double first, int iteration) cons
       params_.cfl, params_.vnn, params_.eps4_continuity, params_.eps4_momentum));
 }
 
-StepReport FluidSolver::pseudo_iterate(const BdfCoefficients& bdf, int max_iterations, double relative_drop,
-                                       bool steady) {
-  const Grid& g = *grid_;
-  const double dt_clip = (!steady && !params_.point_implicit) ? 1.0 / bdf.a0 * 1.0 : std::numeric_limits<double>::infinity();
-  const double eps_irs = residual_smoothing_epsilon(params_);
-  const double* __restrict vol = metrics_->volume.data();
-  const std::uint8_t* __restrict kind = flags_.data();
-  const Box& ob = g.owned();
+StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop) {
   StepReport rep;
   double update = 0.0;
-  for (int m = 0;; ++m) {
-    // NUMERICS §1.6.4 local pseudo step (frozen over the four stages)
-    local_pseudo_time_step(*metrics_, flags_, params_, q_, dt_clip, dtv_);
-    q0_.copy_from(q_);
-    for (int stage = 0; stage < 4; ++stage) {
-      hibmpm::compute_residual(*metrics_, flags_, closure_, params_, q_, r_);
-      if (!steady) add_physical_time_term(bdf, r_);
-      if (stage == 0) {
-        // NUMERICS §1.7 convergence test on the iterate Q^m
-        const Norms n = residual_norms(r_);
-        if (m == 0) rep.residual0 = n.residual;
-        rep.residual = n.residual;
-        rep.divergence = n.divergence;
-        rep.update = update;
-        check_finite(n, rep.residual0, m);
-        const bool res_ok = steady ? (n.residual <= relative_drop * rep.residual0 ||
-                                      n.residual < params_.tol_residual_abs)
-                                   : (n.residual <= params_.tol_residual_rel * rep.residual0 ||
-                                      n.residual < params_.tol_residual_abs);
-        const bool div_ok = n.divergence < params_.tol_divergence;
-        const bool upd_ok = steady || update < params_.tol_update;
-        if (res_ok && div_ok && upd_ok) {
-          rep.converged = true;
-          rep.pseudo_iterations = m;
-          return rep;
-        }
-        if (m >= max_iterations) {
-          rep.pseudo_iterations = m;
-          return rep;
-        }
-      }
-      smooth_residual(flags_, eps_irs, params_.irs_sweeps, r_, rhs_, old_);  // NUMERICS §1.6.5
-      // NUMERICS §1.6.2 RK stage, §1.6.3 point-implicit BDF term:
-      // (1 + alpha dtau a0) (Q^(k) - Q^(0)) = -alpha dtau / V  Rbar*
-      const double alpha = kRungeKuttaAlpha[stage];
-      const double a0 = (!steady && params_.point_implicit) ? bdf.a0 : 0.0;
-      double upd = 0.0;
-      for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-        for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-          std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-          for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
-            if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
-            const double adt = alpha * dtv_.data()[o];
-            const double implicit = 1.0 / (1.0 + adt * vol[o] * a0);
-            q_.p.data()[o] = q0_.p.data()[o] - adt * r_.p.data()[o];
-            for (int c = 1; c < 4; ++c) q_[c].data()[o] = q0_[c].data()[o] - adt * implicit * r_[c].data()[o];
-            if (stage == 3)
-              for (int c = 0; c < 4; ++c) upd = std::max(upd, std::fabs(q_[c].data()[o] - q0_[c].data()[o]));
-          }
-        }
-      if (stage == 3) MPI_Allreduce(&upd, &update, 1, MPI_DOUBLE, MPI_MAX, g.comm());
-      q_.exchange();
-      bc_.apply(bcs_, bdf, steady ? nullptr : &qn_, steady || !have_nm1_ ? nullptr : &qnm1_, q_);
-    }
+  int m = 0;
+  // NUMERICS §1.7 convergence test on the iterate Q^m, at its first stage
+  const FluidLevel::StageOneCheck converged = [&](const FlowState& r) {
+    const Norms n = residual_norms(r);
+    if (m == 0) rep.residual0 = n.residual;
+    rep.residual = n.residual;
+    rep.divergence = n.divergence;
+    rep.update = update;
+    rep.pseudo_iterations = m;
+    check_finite(n, rep.residual0, m);
+    const bool res_ok = pb.steady ? (n.residual <= relative_drop * rep.residual0 || n.residual < params_.tol_residual_abs)
+                                  : (n.residual <= params_.tol_residual_rel * rep.residual0 ||
+                                     n.residual < params_.tol_residual_abs);
+    const bool div_ok = n.divergence < params_.tol_divergence;
+    const bool upd_ok = pb.steady || update < params_.tol_update;
+    rep.converged = res_ok && div_ok && upd_ok;
+    return rep.converged || m >= max_iterations;
+  };
+  for (;; ++m) {
+    if (!fine_.runge_kutta_iteration(params_, bcs_, pb, converged, &update)) return rep;
+    if (mg_) mg_->correct(fine_, params_, bcs_, pb, params_.multigrid_cycle);
   }
 }
 
 StepReport FluidSolver::step(double dt) {
   if (!(dt > 0.0)) throw InputError("FluidSolver::step: dt must be positive");
-  const BdfCoefficients bdf = bdf_coefficients(dt, have_nm1_ ? dt_prev_ : 0.0);
-  bc_.begin_step(bcs_, qn_);
+  const PseudoProblem pb{bdf_coefficients(dt, have_nm1_ ? dt_prev_ : 0.0), false, have_nm1_};
+  fine_.begin_step(bcs_);
+  if (mg_) mg_->begin_step(fine_, bcs_);
   if (params_.extrapolate_guess && have_nm1_) {
     // Second-order initial guess for the pseudo iterations (values of non-fluid nodes are left alone).
     const double w = dt / dt_prev_;
-    const std::uint8_t* kind = flags_.data();
+    const std::uint8_t* kind = fine_.flags.data();
     for (int c = 0; c < 4; ++c) {
-      double* x = q_[c].data();
-      const double* xn = qn_[c].data();
-      const double* xm = qnm1_[c].data();
-      for (std::size_t o = 0; o < q_[c].size(); ++o)
+      double* x = fine_.q[c].data();
+      const double* xn = fine_.qn[c].data();
+      const double* xm = fine_.qnm1[c].data();
+      for (std::size_t o = 0; o < fine_.q[c].size(); ++o)
         if (kind[o] == std::uint8_t(NodeKind::fluid)) x[o] = xn[o] + w * (xn[o] - xm[o]);
     }
   }
-  q_.exchange();
-  bc_.apply(bcs_, bdf, &qn_, have_nm1_ ? &qnm1_ : nullptr, q_);
-  const StepReport rep = pseudo_iterate(bdf, params_.max_pseudo_iterations, 0.0, false);
-  qnm1_.copy_from(qn_);
-  qn_.copy_from(q_);
+  fine_.apply_boundaries(bcs_, pb);
+  const StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0);
+  fine_.qnm1.copy_from(fine_.qn);
+  fine_.qn.copy_from(fine_.q);
   have_nm1_ = true;
   dt_prev_ = dt;
   time_ += dt;
@@ -235,12 +162,11 @@ StepReport FluidSolver::step(double dt) {
 }
 
 StepReport FluidSolver::solve_steady(int max_iterations, double relative_drop) {
-  const BdfCoefficients steady{};
-  q_.exchange();
-  bc_.apply(bcs_, steady, nullptr, nullptr, q_);
-  const StepReport rep = pseudo_iterate(steady, max_iterations, relative_drop, true);
-  qn_.copy_from(q_);
-  qnm1_.copy_from(q_);
+  const PseudoProblem steady{};
+  fine_.apply_boundaries(bcs_, steady);
+  const StepReport rep = pseudo_iterate(steady, max_iterations, relative_drop);
+  fine_.qn.copy_from(fine_.q);
+  fine_.qnm1.copy_from(fine_.q);
   have_nm1_ = false;
   dt_prev_ = 0.0;
   return rep;

@@ -6,13 +6,8 @@
 // per-step convergence test of §1.7.
 #include <memory>
 
-#include "fluid/boundary.hpp"
-#include "fluid/boundary_apply.hpp"
-#include "fluid/dissipation.hpp"
-#include "fluid/flags.hpp"
-#include "fluid/params.hpp"
-#include "fluid/physical_time.hpp"
-#include "fluid/state.hpp"
+#include "fluid/level.hpp"
+#include "fluid/multigrid.hpp"
 
 namespace hibmpm {
 
@@ -46,13 +41,15 @@ class FluidSolver {
   BoundaryConditions& boundaries() { return bcs_; }
 
   /// Q = (p, u, v, w) at the current time level (owned values are the truth).
-  FlowState& state() { return q_; }
-  const FlowState& state() const { return q_; }
-  const FlowState& level_n() const { return qn_; }
-  const FlowState& level_nm1() const { return qnm1_; }
+  FlowState& state() { return fine_.q; }
+  const FlowState& state() const { return fine_.q; }
+  const FlowState& level_n() const { return fine_.qn; }
+  const FlowState& level_nm1() const { return fine_.qnm1; }
+  /// Multigrid levels in use including the finest (1: single grid).
+  int multigrid_levels() const { return mg_ ? mg_->level_count() : 1; }
 
   /// Node kinds; after changing IB/solid flags call flags_changed().
-  NodeFlags& flags() { return flags_; }
+  NodeFlags& flags() { return fine_.flags; }
   void flags_changed();
 
   /// Call after setting the initial state: exchanges, applies the BCs, and
@@ -86,8 +83,7 @@ class FluidSolver {
     double residual = 0.0, divergence = 0.0;
     Int3 where{0, 0, 0};
   };
-  StepReport pseudo_iterate(const BdfCoefficients& bdf, int max_iterations, double relative_drop, bool steady);
-  void add_physical_time_term(const BdfCoefficients& bdf, FlowState& r) const;
+  StepReport pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop);
   Norms residual_norms(const FlowState& r) const;
   void check_finite(const Norms& n, double first, int iteration) const;
 
@@ -95,11 +91,8 @@ class FluidSolver {
   const Metrics* metrics_;
   FluidParams params_;
   BoundaryConditions bcs_;
-  NodeFlags flags_;
-  DissipationClosure closure_;
-  BoundaryApplier bc_;
-  FlowState q_, qn_, qnm1_, q0_, r_, rhs_, old_;
-  Field dtv_;
+  FluidLevel fine_;
+  std::unique_ptr<Multigrid> mg_;  // null: single grid
   double time_ = 0.0, dt_prev_ = 0.0;
   int steps_ = 0;
   bool have_nm1_ = false;

@@ -339,6 +339,7 @@ FluidParams lid_cavity_params(double re) {
   p.residual_smoothing = true;
   p.cfl = 4.0;
   p.vnn = 1.0;
+  p.multigrid_levels = 6;
   return p;
 }
 

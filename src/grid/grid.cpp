@@ -13,9 +13,17 @@ Grid::Grid(MPI_Comm comm, const GridLayout& layout, const CoordinateMap& map) : 
   DMBoundaryType bt[3];
   for (int d = 0; d < 3; ++d) bt[d] = layout_.periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
   auto decide = [](int r) { return r > 0 ? PetscInt(r) : PetscInt(PETSC_DECIDE); };
+  const bool given = !layout_.ownership[0].empty();
+  std::array<std::vector<PetscInt>, 3> lr;
+  Int3 ranks = layout_.ranks;
+  for (int d = 0; d < 3 && given; ++d) {
+    lr[d].assign(layout_.ownership[d].begin(), layout_.ownership[d].end());
+    ranks[d] = int(lr[d].size());
+  }
   HIBMPM_PETSC(DMDACreate3d(comm_, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, layout_.n[0], layout_.n[1], layout_.n[2],
-                            decide(layout_.ranks[0]), decide(layout_.ranks[1]), decide(layout_.ranks[2]), 1, kGhost,
-                            nullptr, nullptr, nullptr, dm_.out()));
+                            decide(ranks[0]), decide(ranks[1]), decide(ranks[2]), 1, kGhost,
+                            given ? lr[0].data() : nullptr, given ? lr[1].data() : nullptr,
+                            given ? lr[2].data() : nullptr, dm_.out()));
   HIBMPM_PETSC(DMSetUp(dm_.get()));
   PetscInt xs, ys, zs, xm, ym, zm, gxs, gys, gzs, gxm, gym, gzm;
   HIBMPM_PETSC(DMDAGetCorners(dm_.get(), &xs, &ys, &zs, &xm, &ym, &zm));
@@ -81,6 +89,15 @@ Int3 Grid::rank_grid() const {
   HIBMPM_PETSC(DMDAGetInfo(dm_.get(), nullptr, nullptr, nullptr, nullptr, &m, &n, &p, nullptr, nullptr, nullptr,
                            nullptr, nullptr, nullptr));
   return {int(m), int(n), int(p)};
+}
+
+std::array<std::vector<int>, 3> Grid::ownership() const {
+  const Int3 r = rank_grid();
+  const PetscInt* l[3];
+  HIBMPM_PETSC(DMDAGetOwnershipRanges(dm_.get(), &l[0], &l[1], &l[2]));
+  std::array<std::vector<int>, 3> out;
+  for (int d = 0; d < 3; ++d) out[d].assign(l[d], l[d] + r[d]);
+  return out;
 }
 
 }  // namespace hibmpm

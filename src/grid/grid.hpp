@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "grid/field.hpp"
 #include "grid/index.hpp"
@@ -22,6 +23,10 @@ struct GridLayout {
   // x(i - N) + shift. Translational periodicity: the period; rotational: zero.
   std::array<Vec3, 3> period_shift{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   Int3 ranks{0, 0, 0};                      // ranks per direction, 0 = PETSc decides
+  // Nodes owned per rank along each direction (all three or none; overrides
+  // `ranks`): lets a coarse multigrid level keep its nodes on the ranks that
+  // own the coincident fine nodes.
+  std::array<std::vector<int>, 3> ownership{};
 };
 
 class Grid {
@@ -62,6 +67,8 @@ class Grid {
 
   /// Ranks per direction actually used by the decomposition.
   Int3 rank_grid() const;
+  /// Nodes owned per rank along each direction (the DMDA's ownership ranges).
+  std::array<std::vector<int>, 3> ownership() const;
 
  private:
   void fill_ghost_coordinates();

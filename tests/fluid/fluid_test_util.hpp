@@ -34,4 +34,11 @@ double max_error(const FlowCase& c, F exact, std::initializer_list<int> comps) {
 
 inline bool root(MPI_Comm comm = PETSC_COMM_WORLD) { return mpi_rank(comm) == 0; }
 
+/// max of a rank-local value over PETSC_COMM_WORLD.
+inline double global_max(double local) {
+  double all = 0.0;
+  MPI_Allreduce(&local, &all, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+  return all;
+}
+
 }  // namespace hibmpm::test

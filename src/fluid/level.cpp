@@ -1,0 +1,114 @@
+#include "fluid/level.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fluid/pseudo_time.hpp"
+#include "fluid/residual.hpp"
+#include "grid/grid.hpp"
+#include "grid/metrics.hpp"
+
+namespace hibmpm {
+
+FluidLevel::FluidLevel(const Grid& grid, const Metrics& metrics, const BoundaryConditions& bcs)
+    : flags(grid),
+      q(grid, ""),
+      qn(grid, "n_"),
+      qnm1(grid, "nm1_"),
+      r(grid, "R_"),
+      grid_(&grid),
+      metrics_(&metrics),
+      bc_(grid, metrics, bcs),
+      q0_(grid, "stage0_"),
+      rhs_(grid, "irs_rhs_"),
+      old_(grid, "irs_old_"),
+      dtv_(grid, "dtau_over_volume") {
+  closure_.build(flags, bcs);
+  for (const BoundaryCondition& f : bcs.face)
+    if (f.kind == BoundaryKind::outflow || f.kind == BoundaryKind::convective_outflow) closed_ = false;
+}
+
+void FluidLevel::flags_changed(const BoundaryConditions& bcs) { closure_.build(flags, bcs); }
+
+void FluidLevel::apply_boundaries(const BoundaryConditions& bcs, const PseudoProblem& pb) {
+  q.exchange();
+  bc_.apply(bcs, pb.bdf, pb.steady ? nullptr : &qn, pb.steady || !pb.have_nm1 ? nullptr : &qnm1, q);
+}
+
+// NUMERICS §1.6.1 BDF2 physical-time term V (a0 X + a1 Q^n + a2 Q^{n-1}), momentum only (I_0).
+void FluidLevel::add_physical_time_term(const PseudoProblem& pb, const FlowState& x, FlowState& res) const {
+  const Grid& g = *grid_;
+  const BdfCoefficients& bdf = pb.bdf;
+  const double* __restrict vol = metrics_->volume.data();
+  const std::uint8_t* __restrict kind = flags.data();
+  const Box& ob = g.owned();
+  for (int c = 1; c < 4; ++c) {
+    double* __restrict rc = res[c].data();
+    const double* __restrict xc = x[c].data();
+    const double* __restrict xn = qn[c].data();
+    const double* __restrict xm = qnm1[c].data();
+    for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+        std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+        for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o)
+          if (kind[o] == std::uint8_t(NodeKind::fluid))
+            rc[o] += vol[o] * (bdf.a0 * xc[o] + bdf.a1 * xn[o] + bdf.a2 * xm[o]);
+      }
+  }
+}
+
+void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool use_stage_start,
+                          FlowState& res) const {
+  compute_residual(*metrics_, flags, closure_, prm, q, res);
+  if (!pb.steady) add_physical_time_term(pb, use_stage_start && prm.point_implicit ? q0_ : q, res);
+  if (forcing)
+    for (int c = 0; c < 4; ++c) {
+      double* __restrict rc = res[c].data();
+      const double* __restrict fc = (*forcing)[c].data();
+      for (std::size_t o = 0; o < res[c].size(); ++o) rc[o] += fc[o];
+    }
+  if (closed_) remove_mass_imbalance(*metrics_, flags, res);
+}
+
+bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryConditions& bcs,
+                                       const PseudoProblem& pb, const StageOneCheck& check, double* update) {
+  const Grid& g = *grid_;
+  const double dt_clip =
+      (!pb.steady && !prm.point_implicit) ? 1.0 / pb.bdf.a0 : std::numeric_limits<double>::infinity();
+  const double eps_irs = residual_smoothing_epsilon(prm);
+  const double* __restrict vol = metrics_->volume.data();
+  const std::uint8_t* __restrict kind = flags.data();
+  const Box& ob = g.owned();
+  // NUMERICS §1.6.4 local pseudo step (frozen over the four stages)
+  local_pseudo_time_step(*metrics_, flags, prm, q, dt_clip, dtv_);
+  q0_.copy_from(q);
+  for (int stage = 0; stage < 4; ++stage) {
+    residual(prm, pb, true, r);
+    if (stage == 0 && check && check(r)) return false;
+    smooth_residual(flags, eps_irs, prm.irs_sweeps, r, rhs_, old_);  // NUMERICS §1.6.5
+    // NUMERICS §1.6.2 RK stage, §1.6.3 point-implicit BDF term:
+    // (1 + alpha dtau a0) (Q^(k) - Q^(0)) = -alpha dtau / V  Rbar*
+    const double alpha = kRungeKuttaAlpha[stage];
+    const double a0 = (!pb.steady && prm.point_implicit) ? pb.bdf.a0 : 0.0;
+    double upd = 0.0;
+    for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+        std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+        for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
+          if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
+          const double adt = alpha * dtv_.data()[o];
+          const double implicit = 1.0 / (1.0 + adt * vol[o] * a0);
+          q.p.data()[o] = q0_.p.data()[o] - adt * r.p.data()[o];
+          for (int c = 1; c < 4; ++c) q[c].data()[o] = q0_[c].data()[o] - adt * implicit * r[c].data()[o];
+          if (stage == 3)
+            for (int c = 0; c < 4; ++c) upd = std::max(upd, std::fabs(q[c].data()[o] - q0_[c].data()[o]));
+        }
+      }
+    if (stage == 3 && update) MPI_Allreduce(&upd, update, 1, MPI_DOUBLE, MPI_MAX, g.comm());
+    apply_boundaries(bcs, pb);
+  }
+  return true;
+}
+
+}  // namespace hibmpm

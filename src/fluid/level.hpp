@@ -1,0 +1,85 @@
+#pragma once
+// One grid level of the pseudo-time iteration: the discrete operator of
+// paper Eq. (1) on that grid (flags, dissipation closure, boundary
+// conditions) and the work arrays of the four-stage Runge-Kutta scheme
+// (NUMERICS §1.6). The finest level is the flow solver's own; the multigrid
+// hierarchy (multigrid.hpp) adds coarser ones with a FAS forcing term.
+#include <functional>
+#include <memory>
+
+#include "fluid/boundary.hpp"
+#include "fluid/boundary_apply.hpp"
+#include "fluid/dissipation.hpp"
+#include "fluid/flags.hpp"
+#include "fluid/params.hpp"
+#include "fluid/physical_time.hpp"
+#include "fluid/state.hpp"
+
+namespace hibmpm {
+
+class Grid;
+struct Metrics;
+
+/// What the pseudo iteration needs from one physical step: the BDF
+/// coefficients and levels n, n-1 (null: steady, or no level n-1 yet).
+struct PseudoProblem {
+  BdfCoefficients bdf;
+  bool steady = true;
+  bool have_nm1 = false;
+};
+
+class FluidLevel {
+ public:
+  FluidLevel(const Grid& grid, const Metrics& metrics, const BoundaryConditions& bcs);
+  FluidLevel(const FluidLevel&) = delete;
+  FluidLevel& operator=(const FluidLevel&) = delete;
+
+  const Grid& grid() const { return *grid_; }
+  const Metrics& metrics() const { return *metrics_; }
+
+  /// Rebuilds the dissipation closure after the flags changed (flags exchanged first).
+  void flags_changed(const BoundaryConditions& bcs);
+
+  /// Convective-outflow speeds from level n (once per physical step).
+  void begin_step(const BoundaryConditions& bcs) { bc_.begin_step(bcs, qn); }
+
+  /// Exchanges q's ghosts and applies the boundary conditions to it.
+  void apply_boundaries(const BoundaryConditions& bcs, const PseudoProblem& pb);
+
+  /// R*(Q) = R(Q) + V (a0 Q_t + a1 Q^n + a2 Q^{n-1}) + P into r, with Q_t = q0
+  /// under the point-implicit treatment (NUMERICS §1.6.3) and q otherwise, P
+  /// the FAS forcing if any, and the closed-domain compatibility correction
+  /// (residual.hpp) applied last. q must be exchanged, boundaries applied.
+  void residual(const FluidParams& prm, const PseudoProblem& pb, bool use_stage_start, FlowState& r) const;
+
+  /// Called with the stage-1 residual of every pseudo iteration; true stops
+  /// the iteration before that iteration's update (convergence test).
+  using StageOneCheck = std::function<bool(const FlowState& r)>;
+
+  /// One four-stage Runge-Kutta pseudo iteration with local steps and IRS
+  /// (NUMERICS §1.6.2-1.6.5). Returns false if `check` stopped it, else true.
+  /// `update` receives ||Q^{m+1} - Q^m||_inf (global).
+  bool runge_kutta_iteration(const FluidParams& prm, const BoundaryConditions& bcs, const PseudoProblem& pb,
+                             const StageOneCheck& check, double* update);
+
+  NodeFlags flags;
+  FlowState q, qn, qnm1;
+  /// FAS forcing P of a coarse level (null on the finest level).
+  std::unique_ptr<FlowState> forcing;
+  /// Coarse level: the restricted fine state the correction is measured from.
+  std::unique_ptr<FlowState> q_start;
+  FlowState r;  // residual of the last evaluation
+
+ private:
+  void add_physical_time_term(const PseudoProblem& pb, const FlowState& x, FlowState& r) const;
+
+  const Grid* grid_;
+  const Metrics* metrics_;
+  DissipationClosure closure_;
+  BoundaryApplier bc_;
+  bool closed_ = true;  // no face fixes the pressure: the continuity residual needs the compatibility correction
+  FlowState q0_, rhs_, old_;
+  Field dtv_;
+};
+
+}  // namespace hibmpm

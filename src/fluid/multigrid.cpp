@@ -1,0 +1,203 @@
+#include "fluid/multigrid.hpp"
+
+#include <algorithm>
+
+#include "grid/grid.hpp"
+#include "grid/metrics.hpp"
+
+namespace hibmpm {
+
+struct Multigrid::Coarse {
+  std::unique_ptr<Grid> grid;
+  std::unique_ptr<Metrics> metrics;
+  std::unique_ptr<FluidLevel> level;
+  std::unique_ptr<FlowState> correction;  // Q_c - I Q_f, then prolonged
+};
+
+namespace {
+
+// Layout of the next coarser level, or false if some direction cannot be halved.
+bool coarse_layout(const Grid& fine, GridLayout& out) {
+  out = fine.layout();
+  const auto own = fine.ownership();
+  for (int d = 0; d < 3; ++d) {
+    const int n = fine.n()[d];
+    if (fine.periodic(d)) {
+      if (n % 2 != 0 || n / 2 < 4) return false;
+      out.n[d] = n / 2;
+    } else {
+      if (n % 2 == 0 || (n - 1) / 2 + 1 < 5) return false;
+      out.n[d] = (n - 1) / 2 + 1;
+    }
+    // Coarse node I lives where fine node 2I does: I in [ceil(s/2), ceil(e/2)).
+    out.ownership[d].clear();
+    int s = 0;
+    for (int m : own[d]) {
+      const int e = s + m;
+      const int count = (e + 1) / 2 - (s + 1) / 2;
+      if (count < Grid::kGhost) return false;
+      out.ownership[d].push_back(count);
+      s = e;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+Multigrid::Multigrid(const Grid& fine, const BoundaryConditions& bcs, int max_levels) {
+  const Grid* finer = &fine;
+  for (int l = 1; l < max_levels; ++l) {
+    GridLayout layout;
+    if (!coarse_layout(*finer, layout)) break;
+    auto c = std::make_unique<Coarse>();
+    const Grid& f = *finer;
+    c->grid = std::make_unique<Grid>(f.comm(), layout, [&f](int i, int j, int k) { return f.x(2 * i, 2 * j, 2 * k); });
+    c->metrics = std::make_unique<Metrics>(*c->grid);
+    c->level = std::make_unique<FluidLevel>(*c->grid, *c->metrics, bcs);
+    c->level->forcing = std::make_unique<FlowState>(*c->grid, "fas_");
+    c->level->q_start = std::make_unique<FlowState>(*c->grid, "start_");
+    c->correction = std::make_unique<FlowState>(*c->grid, "dq_");
+    finer = c->grid.get();
+    coarse_.push_back(std::move(c));
+  }
+}
+
+Multigrid::~Multigrid() = default;
+
+std::vector<Int3> Multigrid::coarse_sizes() const {
+  std::vector<Int3> out;
+  for (const auto& c : coarse_) out.push_back(c->grid->n());
+  return out;
+}
+
+void inject_state(const FlowState& fine, FlowState& coarse) {
+  const Grid& cg = coarse.p.grid();
+  const Grid& fg = fine.p.grid();
+  for_each(cg.owned(), [&](int i, int j, int k) {
+    const auto oc = cg.offset(i, j, k), of = fg.offset(2 * i, 2 * j, 2 * k);
+    for (int c = 0; c < 4; ++c) coarse[c].data()[oc] = fine[c].data()[of];
+  });
+}
+
+void restrict_residual(const FlowState& fr, const NodeFlags& coarse_flags, FlowState& out) {
+  const Grid& cg = out.p.grid();
+  const Grid& fg = fr.p.grid();
+  const std::ptrdiff_t s[3] = {fg.stride(0), fg.stride(1), fg.stride(2)};
+  static constexpr double w[3] = {0.5, 1.0, 0.5};
+  out.fill(0.0);
+  for_each(cg.owned(), [&](int i, int j, int k) {
+    const auto oc = cg.offset(i, j, k);
+    if (!coarse_flags.is_fluid(oc)) return;
+    const auto of = fg.offset(2 * i, 2 * j, 2 * k);
+    for (int c = 0; c < 4; ++c) {
+      const double* x = fr[c].data();
+      double sum = 0.0;
+      for (int b = -1; b <= 1; ++b)
+        for (int a = -1; a <= 1; ++a)
+          for (int e = -1; e <= 1; ++e) sum += w[e + 1] * w[a + 1] * w[b + 1] * x[of + e * s[0] + a * s[1] + b * s[2]];
+      out[c].data()[oc] = sum;
+    }
+  });
+}
+
+void prolong_correction(const FlowState& dc, const NodeFlags& fine_flags, FlowState& fine) {
+  const Grid& cg = dc.p.grid();
+  const Grid& fg = fine.p.grid();
+  const std::ptrdiff_t s[3] = {cg.stride(0), cg.stride(1), cg.stride(2)};
+  for_each(fg.owned(), [&](int i, int j, int k) {
+    const auto of = fg.offset(i, j, k);
+    if (!fine_flags.is_fluid(of)) return;
+    // Fine node i sits on coarse node i/2 (even) or between (i-1)/2 and (i+1)/2 (odd).
+    const int idx[3] = {i, j, k};
+    int base[3];
+    bool odd[3];
+    for (int d = 0; d < 3; ++d) {
+      odd[d] = (idx[d] & 1) != 0;
+      base[d] = (idx[d] - (odd[d] ? 1 : 0)) / 2;  // exact for negative periodic ghosts too
+    }
+    const auto oc = cg.offset(base[0], base[1], base[2]);
+    for (int c = 0; c < 4; ++c) {
+      const double* x = dc[c].data();
+      double sum = 0.0;
+      for (int b = 0; b <= (odd[2] ? 1 : 0); ++b)
+        for (int a = 0; a <= (odd[1] ? 1 : 0); ++a)
+          for (int e = 0; e <= (odd[0] ? 1 : 0); ++e) sum += x[oc + e * s[0] + a * s[1] + b * s[2]];
+      const int corners = (odd[0] ? 2 : 1) * (odd[1] ? 2 : 1) * (odd[2] ? 2 : 1);
+      fine[c].data()[of] += sum / corners;
+    }
+  });
+}
+
+void Multigrid::restrict_flags(const FluidLevel& fine, const BoundaryConditions& bcs) {
+  const NodeFlags* finer = &fine.flags;
+  for (auto& c : coarse_) {
+    NodeFlags& cf = c->level->flags;
+    const Grid& cg = *c->grid;
+    for_each(cg.owned(), [&](int i, int j, int k) {
+      const NodeKind kind = (*finer)(2 * i, 2 * j, 2 * k);
+      if (cf(i, j, k) != NodeKind::boundary && kind != NodeKind::boundary && kind != NodeKind::exterior)
+        cf.set(i, j, k, kind);
+    });
+    cf.exchange();
+    c->level->flags_changed(bcs);
+    finer = &cf;
+  }
+}
+
+void Multigrid::begin_step(const FluidLevel& fine, const BoundaryConditions& bcs) {
+  const FluidLevel* finer = &fine;
+  for (auto& c : coarse_) {
+    FluidLevel& lv = *c->level;
+    inject_state(finer->qn, lv.qn);
+    inject_state(finer->qnm1, lv.qnm1);
+    lv.qn.exchange();
+    lv.qnm1.exchange();
+    lv.begin_step(bcs);
+    finer = &lv;
+  }
+}
+
+void Multigrid::correct(FluidLevel& fine, const FluidParams& prm, const BoundaryConditions& bcs,
+                        const PseudoProblem& pb, int cycle_index) {
+  if (!coarse_.empty()) visit(0, fine, prm, bcs, pb, cycle_index);
+}
+
+// One visit of coarse level l from the next finer level: FAS forcing, smoothing
+// (and deeper visits, twice for a W-cycle), prolongation of the correction.
+void Multigrid::visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, const BoundaryConditions& bcs,
+                      const PseudoProblem& pb, int cycle_index) {
+  Coarse& c = *coarse_[l];
+  FluidLevel& lv = *c.level;
+  finer.residual(prm, pb, false, finer.r);
+  finer.r.exchange();
+  inject_state(finer.q, lv.q);
+  lv.apply_boundaries(bcs, pb);
+  lv.q_start->copy_from(lv.q);
+  lv.forcing->fill(0.0);
+  lv.residual(prm, pb, false, lv.r);
+  restrict_residual(finer.r, lv.flags, *lv.forcing);
+  const std::uint8_t* kind = lv.flags.data();
+  for (int comp = 0; comp < 4; ++comp) {
+    double* f = (*lv.forcing)[comp].data();
+    const double* r = lv.r[comp].data();
+    for (std::size_t o = 0; o < lv.r[comp].size(); ++o)
+      f[o] = kind[o] == std::uint8_t(NodeKind::fluid) ? f[o] - r[o] : 0.0;
+  }
+  const int visits = (l + 1 < coarse_.size()) ? cycle_index : 1;
+  for (int v = 0; v < visits; ++v) {
+    lv.runge_kutta_iteration(prm, bcs, pb, nullptr, nullptr);
+    if (l + 1 < coarse_.size()) visit(l + 1, lv, prm, bcs, pb, cycle_index);
+  }
+  FlowState& dq = *c.correction;
+  for (int comp = 0; comp < 4; ++comp) {
+    double* d = dq[comp].data();
+    const double* a = lv.q[comp].data();
+    const double* b = (*lv.q_start)[comp].data();
+    for (std::size_t o = 0; o < dq[comp].size(); ++o) d[o] = a[o] - b[o];
+  }
+  prolong_correction(dq, finer.flags, finer.q);
+  finer.apply_boundaries(bcs, pb);
+}
+
+}  // namespace hibmpm

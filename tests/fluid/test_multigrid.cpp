@@ -1,0 +1,169 @@
+// FAS multigrid in pseudo time: the transfer operators on their own (exact
+// for the fields they must reproduce, on 1 and 2 ranks), the converged
+// solution equal to the single-grid one, a pseudo-iteration count that does
+// not grow with the grid, and unsteady steps that match the single grid.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fluid/multigrid.hpp"
+#include "fluid_test_util.hpp"
+
+namespace hibmpm {
+namespace {
+
+namespace vf = verification;
+
+// A cavity grid (odd node counts) and its first coarse level, as Multigrid builds it.
+struct TwoLevels {
+  vf::FlowCase fine;
+  std::unique_ptr<Multigrid> mg;
+};
+
+TEST(MultigridTransfers, CoarseLevelsHalveEveryDirection) {
+  FluidParams p = vf::lid_cavity_params(100.0);
+  p.multigrid_levels = 10;
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 33, p);
+  EXPECT_EQ(c.solver->multigrid_levels(), 4);  // 33 -> 17 -> 9 -> 5
+  Multigrid mg(*c.grid, c.solver->boundaries(), 10);
+  const auto sizes = mg.coarse_sizes();
+  ASSERT_EQ(sizes.size(), 3u);
+  EXPECT_EQ(sizes[0], (Int3{17, 17, 17}));
+  EXPECT_EQ(sizes[2], (Int3{5, 5, 5}));
+  // An even node count in a non-periodic direction cannot be halved.
+  auto even = vf::make_lid_cavity(PETSC_COMM_WORLD, 12, p);
+  EXPECT_EQ(even.solver->multigrid_levels(), 1);
+}
+
+// Injection then trilinear prolongation reproduce a linear field exactly;
+// full weighting of a uniform volume-integrated residual is 8 times it.
+TEST(MultigridTransfers, ExactForLinearFieldsOnAnyRankCount) {
+  FluidParams p = vf::lid_cavity_params(100.0);
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+  Multigrid mg(*c.grid, c.solver->boundaries(), 2);
+  ASSERT_EQ(mg.level_count(), 2);
+  const Grid& fg = *c.grid;
+  // The coarse grid of the hierarchy, rebuilt here with the same layout rule.
+  GridLayout cl = fg.layout();
+  cl.n = {9, 9, 9};
+  const auto own = fg.ownership();
+  for (int d = 0; d < 3; ++d) {
+    int s = 0;
+    for (int m : own[d]) {
+      cl.ownership[d].push_back((s + m + 1) / 2 - (s + 1) / 2);
+      s += m;
+    }
+  }
+  Grid cg(fg.comm(), cl, [&](int i, int j, int k) { return fg.x(2 * i, 2 * j, 2 * k); });
+  auto linear = [](const Vec3& x, int comp) { return 1.0 + comp + 2.0 * x[0] - 3.0 * x[1] + 0.5 * x[2]; };
+
+  FlowState coarse(cg, "c_"), fine(fg, "f_");
+  NodeFlags fine_flags(fg);
+  for_each(cg.ghosted(), [&](int i, int j, int k) {
+    for (int comp = 0; comp < 4; ++comp) coarse[comp](i, j, k) = linear(cg.x(i, j, k), comp);
+  });
+  fine.fill(0.0);
+  prolong_correction(coarse, fine_flags, fine);
+  double err = 0.0;
+  for_each(fg.owned(), [&](int i, int j, int k) {
+    if (!fine_flags.is_fluid(fg.offset(i, j, k))) return;
+    for (int comp = 0; comp < 4; ++comp) err = std::max(err, std::fabs(fine[comp](i, j, k) - linear(fg.x(i, j, k), comp)));
+  });
+  EXPECT_LT(test::global_max(err), 1e-13);
+
+  FlowState fine_state(fg, "s_"), injected(cg, "i_");
+  for_each(fg.owned(), [&](int i, int j, int k) {
+    for (int comp = 0; comp < 4; ++comp) fine_state[comp](i, j, k) = linear(fg.x(i, j, k), comp);
+  });
+  inject_state(fine_state, injected);
+  double inj = 0.0;
+  for_each(cg.owned(), [&](int i, int j, int k) {
+    for (int comp = 0; comp < 4; ++comp) inj = std::max(inj, std::fabs(injected[comp](i, j, k) - linear(cg.x(i, j, k), comp)));
+  });
+  EXPECT_EQ(test::global_max(inj), 0.0);
+
+  FlowState r(fg, "r_"), rc(cg, "rc_");
+  r.fill(1.5);
+  r.exchange();
+  NodeFlags coarse_flags(cg);
+  restrict_residual(r, coarse_flags, rc);
+  double dev = 0.0;
+  for_each(cg.owned(), [&](int i, int j, int k) {
+    const bool fluid = coarse_flags.is_fluid(cg.offset(i, j, k));
+    for (int comp = 0; comp < 4; ++comp) dev = std::max(dev, std::fabs(rc[comp](i, j, k) - (fluid ? 12.0 : 0.0)));
+  });
+  EXPECT_LT(test::global_max(dev), 1e-14);
+}
+
+vf::CavityRun cavity(int n, int levels, double drop) {
+  vf::CavitySetup s;
+  s.n = n;
+  s.params = vf::lid_cavity_params(100.0);
+  s.params.multigrid_levels = levels;
+  s.params.tol_residual_abs = 0.0;
+  s.params.tol_divergence = 1e-9;
+  s.max_iterations = 40000;
+  s.relative_drop = drop;
+  return vf::lid_cavity_run(PETSC_COMM_WORLD, s);
+}
+
+double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+// FAS changes the path, not the answer: converged fields agree with the
+// single grid to the convergence tolerance, in fewer iterations that do not
+// grow with the grid.
+TEST(MultigridCavity, SameSolutionAsSingleGridInGridIndependentIterations) {
+  const vf::CavityRun single = cavity(17, 1, 1e-10);
+  const vf::CavityRun multi = cavity(17, 3, 1e-10);
+  const vf::CavityRun multi33 = cavity(33, 4, 1e-10);
+  ASSERT_TRUE(single.run.report.converged);
+  ASSERT_TRUE(multi.run.report.converged);
+  ASSERT_TRUE(multi33.run.report.converged);
+  const double du = max_diff(single.profiles.u, multi.profiles.u), dv = max_diff(single.profiles.v, multi.profiles.v);
+  if (test::root())
+    std::printf("[ multigrid ] 17^3 single grid %d iterations, 3 levels %d cycles, 33^3 4 levels %d cycles; "
+                "centreline difference u %.2e v %.2e\n",
+                single.run.report.pseudo_iterations, multi.run.report.pseudo_iterations,
+                multi33.run.report.pseudo_iterations, du, dv);
+  EXPECT_LT(du, 1e-8);
+  EXPECT_LT(dv, 1e-8);
+  EXPECT_LT(multi.run.report.pseudo_iterations, single.run.report.pseudo_iterations / 3);
+  EXPECT_LT(multi33.run.report.pseudo_iterations, 1.5 * multi.run.report.pseudo_iterations);
+}
+
+// Dual time stepping with multigrid in pseudo time: the same physical steps
+// as the single grid, to the per-step convergence tolerance.
+TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
+  auto run = [](int levels, int& iterations) {
+    FluidParams p = vf::lid_cavity_params(100.0);
+    p.multigrid_levels = levels;
+    p.max_pseudo_iterations = 2000;
+    p.tol_residual_rel = 1e-9;
+    p.tol_residual_abs = 0.0;
+    p.tol_divergence = 1e-9;
+    p.tol_update = 1e-12;
+    auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+    iterations = 0;
+    for (int s = 0; s < 3; ++s) {
+      const StepReport r = c.solver->step(0.1);
+      EXPECT_TRUE(r.converged);
+      iterations += r.pseudo_iterations;
+    }
+    return vf::velocity_snapshot(c);
+  };
+  int it1 = 0, it3 = 0;
+  const auto a = run(1, it1), b = run(3, it3);
+  const vf::ErrorNorms d = vf::snapshot_difference(PETSC_COMM_WORLD, a, b);
+  if (test::root())
+    std::printf("[ multigrid ] 3 steps dt = 0.1: %d single-grid iterations, %d multigrid cycles; max diff %.2e\n", it1,
+                it3, d.max);
+  EXPECT_LT(d.max, 1e-8);
+}
+
+}  // namespace
+}  // namespace hibmpm
