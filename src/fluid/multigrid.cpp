@@ -160,7 +160,11 @@ void Multigrid::begin_step(const FluidLevel& fine, const BoundaryConditions& bcs
 
 void Multigrid::correct(FluidLevel& fine, const FluidParams& prm, const BoundaryConditions& bcs,
                         const PseudoProblem& pb, int cycle_index) {
-  if (!coarse_.empty()) visit(0, fine, prm, bcs, pb, cycle_index);
+  if (coarse_.empty()) return;
+  fine.residual(prm, pb, false, fine.r);
+  FluidParams coarse = prm;
+  coarse.eps2 = prm.multigrid_coarse_eps2;
+  visit(0, fine, coarse, bcs, pb, cycle_index);
 }
 
 // One visit of coarse level l from the next finer level: FAS forcing, smoothing
@@ -169,7 +173,7 @@ void Multigrid::visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, 
                       const PseudoProblem& pb, int cycle_index) {
   Coarse& c = *coarse_[l];
   FluidLevel& lv = *c.level;
-  finer.residual(prm, pb, false, finer.r);
+  if (l > 0) finer.residual(prm, pb, false, finer.r);  // the finest level's own operator: correct()
   finer.r.exchange();
   inject_state(finer.q, lv.q);
   lv.apply_boundaries(bcs, pb);

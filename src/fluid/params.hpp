@@ -14,6 +14,7 @@ struct FluidParams {
   // JST scalar fourth-difference dissipation (§1.5.1)
   double eps4_continuity = 1.0 / 32.0;     // epsilon^(4) in continuity (removes the checkerboard)
   double eps4_momentum = 0.0;              // epsilon^(4) in momentum (optional, needed at cell Re >> 2)
+  double eps2 = 0.0;                       // second-difference dissipation, all equations (multigrid coarse levels only)
 
   // Pseudo time (§1.6.2-1.6.5)
   double cfl = 2.5;                        // convective/acoustic CFL of the local pseudo step
@@ -24,6 +25,7 @@ struct FluidParams {
   int irs_sweeps = 2;                      // Jacobi sweeps of the smoothing operator
   int multigrid_levels = 1;                // FAS levels including the finest (1: the paper's single grid)
   int multigrid_cycle = 1;                 // coarse visits per level: 1 V-cycle, 2 W-cycle
+  double multigrid_coarse_eps2 = 0.25;     // eps2 on the coarse levels (robust smoothing at high cell Re)
 
   // Convergence per physical step (§1.7)
   bool extrapolate_guess = true;           // start the pseudo iterations from Q^n + (dt/dt_prev)(Q^n - Q^{n-1})

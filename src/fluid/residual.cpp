@@ -45,7 +45,7 @@ void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const Dissip
   double* __restrict Rv = r.v.data();
   double* __restrict Rw = r.w.data();
   const double beta = prm.beta, inv_re = 1.0 / prm.reynolds;
-  const double e4c = prm.eps4_continuity, e4m = prm.eps4_momentum;
+  const double e4c = prm.eps4_continuity, e4m = prm.eps4_momentum, e2 = prm.eps2;
 
   Box fb = interior_box(g);
   if (fb.extent(0) <= 0 || fb.extent(1) <= 0 || fb.extent(2) <= 0) return;
@@ -73,10 +73,12 @@ void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const Dissip
           return inv_re * (gl * dl + ga * da + gb * db);
         };
         const double dm = e4m * lam;
-        const double fp = beta * uf + e4c * lam * delta3(P);
-        const double fu = um * uf + pm * sx - viscous(U) + dm * delta3(U);
-        const double fv = vm * uf + pm * sy - viscous(V) + dm * delta3(V);
-        const double fw = wm * uf + pm * sz - viscous(W) + dm * delta3(W);
+        // Second-difference dissipation (coarse multigrid levels): -eps2 lambda (X_{p+1} - X_p), off through walls.
+        const double d2 = code[o] == 3 ? 0.0 : e2 * lam;
+        const double fp = beta * uf + e4c * lam * delta3(P) - d2 * (P[o1] - P[o]);
+        const double fu = um * uf + pm * sx - viscous(U) + dm * delta3(U) - d2 * (U[o1] - U[o]);
+        const double fv = vm * uf + pm * sy - viscous(V) + dm * delta3(V) - d2 * (V[o1] - V[o]);
+        const double fw = wm * uf + pm * sz - viscous(W) + dm * delta3(W) - d2 * (W[o1] - W[o]);
         Rp[o] += fp;
         Ru[o] += fu;
         Rv[o] += fv;
