@@ -60,6 +60,73 @@ void check_face(Checks& ck, const CaseFile& f, const std::string& at, const Face
             fmt::format("'{}' is a fixed wall but has a velocity; use kind = \"moving_wall\"", at));
 }
 
+void read_output(const CaseFile& f, CaseConfig& c) {
+  c.output.dir = f.string("output.dir").empty() ? std::filesystem::path("out") / c.name
+                                                : std::filesystem::path(f.string("output.dir"));
+  c.output.field_every = int(f.integer("output.field_every"));
+  c.output.csv_every = int(f.integer("output.csv_every"));
+  c.output.checkpoint_every = int(f.integer("output.checkpoint_every"));
+  c.output.metrics = f.boolean("output.metrics");
+}
+
+void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
+  c.body_count = f.count("body");
+  for (std::size_t i = 0; i < c.body_count; ++i) {
+    const std::string at = fmt::format("body[{}]", i);
+    BodyConfig b;
+    b.name = f.string(at + ".name");
+    b.shape = f.string(at + ".shape");
+    b.model = f.string(at + ".model");
+    b.triangles = int(f.integer(at + ".triangles"));
+    b.radius = f.number(at + ".radius");
+    b.center = f.vec3(at + ".center");
+    b.density = f.number(at + ".density");
+    b.law = f.string(at + ".material.law");
+    b.membrane_model = f.string(at + ".material.membrane_model");
+    b.c1 = f.number(at + ".material.c1");
+    b.c2 = f.number(at + ".material.c2");
+    b.bulk_modulus = f.number(at + ".material.bulk_modulus");
+    b.thickness = f.number(at + ".material.thickness");
+    b.surface_modulus = f.number(at + ".material.surface_modulus");
+    b.cell_size = f.number(at + ".mpm.cell_size");
+    b.flip_ratio = f.number(at + ".mpm.flip_ratio");
+    b.cfl = f.number(at + ".mpm.cfl");
+    b.damping = f.number(at + ".mpm.damping");
+    b.pressure = f.number(at + ".load.pressure");
+    b.ramp_time = f.number(at + ".load.ramp_time");
+    for (std::size_t j = 0; j < i; ++j)
+      if (c.bodies[j].name == b.name)
+        ck.fail(f.where(at + ".name"), fmt::format("'{}.name' = \"{}\" is already used by body[{}]", at, b.name, j));
+    if (c.solid_only) {  // what the solid-only path can run (the rest comes with the IB coupling)
+      if (b.model != "membrane")
+        ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": a solid-only run supports \"membrane\" "
+                                                    "bodies so far",
+                                                    at, b.model));
+      if (b.shape != "sphere")
+        ck.fail(f.where(at + ".shape"), fmt::format("'{}.shape' = \"{}\": a solid-only run supports \"sphere\" so "
+                                                    "far",
+                                                    at, b.shape));
+      if (!(b.density > 0.0))
+        ck.fail(f.where(at + ".density"), fmt::format("'{}.density' must be positive for a membrane (its mass is "
+                                                      "density x thickness per area)",
+                                                      at));
+      if (!(b.thickness > 0.0))
+        ck.fail(f.where(at + ".material.thickness"),
+                fmt::format("'{}.material.thickness' must be positive for a membrane", at));
+      if (b.law == "neo_hookean" && !(b.surface_modulus > 0.0))
+        ck.fail(f.where(at + ".material.surface_modulus"),
+                fmt::format("'{}.material.surface_modulus' must be positive for a neo-Hookean membrane", at));
+      if (b.law == "mooney_rivlin" && !(b.c1 + b.c2 > 0.0))
+        ck.fail(f.where(at + ".material.c1"),
+                fmt::format("'{}.material.c1' + 'c2' must be positive for a Mooney-Rivlin membrane", at));
+      if (b.law == "neo_hookean" && b.membrane_model == "edge")
+        ck.fail(f.where(at + ".material.membrane_model"),
+                fmt::format("'{}.material.membrane_model' = \"edge\" needs law = \"mooney_rivlin\"", at));
+    }
+    c.bodies.push_back(b);
+  }
+}
+
 }  // namespace
 
 FaceKind face_kind_from_string(const std::string& s) {
@@ -98,6 +165,25 @@ CaseConfig build_case_config(const CaseFile& f) {
                                               "(it names the output folder)",
                                               c.name));
   c.description = f.string("case.description");
+
+  c.solid_only = !f.has("grid") && !f.has("fluid");
+  if (f.has("grid") != f.has("fluid"))
+    ck.fail(f.where(f.has("grid") ? "grid" : "fluid"),
+            "[grid] and [fluid] go together: give both for a flow, or neither for a solid-only run of the bodies");
+  if (f.has("grid") != f.has("fluid")) ck.raise();  // the rest would read the missing section
+  if (c.solid_only && f.count("body") == 0)
+    ck.fail(f.where("case.name"), "the case has no [grid] and [fluid], so it is solid-only, but it has no [[body]] to "
+                                  "run");
+  read_bodies(ck, f, c);
+  if (c.solid_only) {
+    c.time = {f.boolean("time.steady"), f.number("time.dt"), f.number("time.end"), f.integer("time.max_steps")};
+    if (c.time.steady) ck.fail(f.where("time.steady"), "a solid-only run is unsteady: set 'time.steady' = false");
+    if (c.time.dt > c.time.end)
+      ck.fail(f.where("time.dt"), fmt::format("'time.dt' ({} s) exceeds 'time.end' ({} s)", c.time.dt, c.time.end));
+    read_output(f, c);
+    ck.raise();
+    return c;
+  }
 
   // Grid.
   GridConfig& g = c.grid;
@@ -182,6 +268,8 @@ CaseConfig build_case_config(const CaseFile& f) {
   s.dissipation = f.number("solver.dissipation");
   s.momentum_dissipation = f.number("solver.momentum_dissipation");
   s.residual_smoothing = f.boolean("solver.residual_smoothing");
+  s.multigrid_levels = int(f.integer("solver.multigrid_levels"));
+  s.multigrid_cycle = f.string("solver.multigrid_cycle");
   s.max_pseudo_iterations = int(f.integer("solver.max_pseudo_iterations"));
   s.rel_tol = f.number("solver.rel_tol");
   s.abs_tol = f.number("solver.abs_tol");
@@ -190,14 +278,7 @@ CaseConfig build_case_config(const CaseFile& f) {
   if (!c.time.steady && c.time.dt > c.time.end)
     ck.fail(f.where("time.dt"), fmt::format("'time.dt' ({} s) exceeds 'time.end' ({} s)", c.time.dt, c.time.end));
 
-  c.body_count = f.count("body");
-
-  c.output.dir = f.string("output.dir").empty() ? std::filesystem::path("out") / c.name
-                                                : std::filesystem::path(f.string("output.dir"));
-  c.output.field_every = int(f.integer("output.field_every"));
-  c.output.csv_every = int(f.integer("output.csv_every"));
-  c.output.checkpoint_every = int(f.integer("output.checkpoint_every"));
-  c.output.metrics = f.boolean("output.metrics");
+  read_output(f, c);
 
   for (std::size_t m = 0; m < f.count("monitor"); ++m) {
     const std::string at = fmt::format("monitor[{}]", m);

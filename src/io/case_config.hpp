@@ -56,6 +56,8 @@ struct SolverConfig {
   std::string pseudo_scheme, time_scheme;
   double beta, cfl, vnn, dissipation, momentum_dissipation;
   bool residual_smoothing;
+  int multigrid_levels;
+  std::string multigrid_cycle;
   int max_pseudo_iterations;
   double rel_tol, abs_tol, div_tol;
 };
@@ -78,6 +80,19 @@ struct MonitorConfig {
   std::vector<std::string> quantities;
 };
 
+/// One [[body]] as far as the solver uses it so far (the solid-only path: membrane spheres).
+struct BodyConfig {
+  std::string name, shape, model;
+  int triangles = 1000;
+  double radius = 0.5;
+  Vec3 center = Vec3::Zero();
+  double density = 0.0;
+  std::string law, membrane_model;
+  double c1 = 0.0, c2 = 0.0, bulk_modulus = 0.0, thickness = 0.0, surface_modulus = 0.0;
+  double cell_size = 0.0, flip_ratio = 0.99, cfl = 0.2, damping = 0.0;
+  double pressure = 0.0, ramp_time = 0.0;
+};
+
 struct CaseConfig {
   std::string name, description;
   std::filesystem::path case_file;
@@ -87,6 +102,9 @@ struct CaseConfig {
   TimeConfig time;
   std::array<FaceConfig, 6> faces;  // xmin, xmax, ymin, ymax, zmin, zmax
   std::size_t body_count = 0;
+  std::vector<BodyConfig> bodies;
+  /// No [grid] and no [fluid]: the bodies are run alone (grid, fluid, boundaries unused).
+  bool solid_only = false;
   OutputConfig output;
   std::vector<MonitorConfig> monitors;
 };

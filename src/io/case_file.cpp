@@ -312,6 +312,13 @@ void apply_override(toml::value& root, const std::string& text) {
   cur->as_table()[parts.back()] = value;
 }
 
+bool has_required_keys(const std::string& section) {
+  for (const auto& k : case_keys())
+    if (!k.def && k.path.rfind(section + ".", 0) == 0 && k.path.find('.', section.size() + 1) == std::string::npos)
+      return true;
+  return false;
+}
+
 // Inserts defaults for every key of `pattern` missing from `table`, and
 // creates absent optional non-array sub-sections with their defaults.
 void fill_defaults(toml::value& table, const std::string& pattern) {
@@ -334,6 +341,8 @@ void fill_defaults(toml::value& table, const std::string& pattern) {
       }
       continue;
     }
+    // An absent section with required keys ([grid], [fluid] of a solid-only case) stays absent.
+    if (!table.contains(rest) && has_required_keys(s.path)) continue;
     if (!table.contains(rest)) table.as_table()[rest] = toml::table{};
     if (table.as_table()[rest].is_table()) fill_defaults(table.as_table()[rest], s.path);
   }
@@ -421,11 +430,12 @@ CaseFile CaseFile::load(const std::filesystem::path& file, const std::vector<std
   Validator val;
   val.walk(c.root_, "", "");
   for (const auto& s : case_sections()) {
-    if (!s.required) continue;
-    if (!c.root_.contains(s.path))
-      val.report_file(file.string(), fmt::format("missing required section [{}] ({})", s.path, s.doc));
-    else if (c.root_.at(s.path).is_table())
-      val.check_required(c.root_.at(s.path), s.path, s.path);
+    if (s.array || s.path.find('.') != std::string::npos) continue;
+    if (!c.root_.contains(s.path)) {
+      if (s.required) val.report_file(file.string(), fmt::format("missing required section [{}] ({})", s.path, s.doc));
+    } else if (c.root_.at(s.path).is_table()) {
+      val.check_required(c.root_.at(s.path), s.path, s.path);  // optional sections too, once given
+    }
   }
   if (!val.problems.empty()) {
     std::stable_sort(val.problems.begin(), val.problems.end(),

@@ -136,7 +136,16 @@ std::vector<KeySpec> build_keys() {
                           "Fourth-difference dissipation epsilon_4 in the momentum equations."),
                       0.0, 0.25));
   k.push_back(key("solver.residual_smoothing", T::boolean, "-", "true",
-                  "Implicit residual smoothing (ADI, one tridiagonal solve per direction)."));
+                  "Implicit residual smoothing (the unfactored operator, solved by Jacobi sweeps)."));
+  k.push_back(at_least(key("solver.multigrid_levels", T::integer, "-", "1",
+                           "FAS multigrid levels in pseudo time, the finest grid included (1 = the paper's "
+                           "single-grid iteration). Each coarser level halves every direction; fewer levels are "
+                           "used where a direction cannot be halved (non-periodic node counts must be odd, periodic "
+                           "ones even)."),
+                       1));
+  k.push_back(one_of(key("solver.multigrid_cycle", T::string, "-", "\"v\"",
+                         "Multigrid cycle: `v` (one coarse visit per level) or `w` (two)."),
+                     {"v", "w"}));
   k.push_back(at_least(key("solver.max_pseudo_iterations", T::integer, "-", "200",
                            "Cap on pseudo iterations per physical step."),
                        1));
@@ -328,8 +337,8 @@ std::vector<KeySpec> build_keys() {
 std::vector<SectionSpec> build_sections() {
   return {
       {"case", true, false, "Identity of the run."},
-      {"grid", true, false, "The structured curvilinear grid."},
-      {"fluid", true, false, "Fluid properties and gravity."},
+      {"grid", false, false, "The structured curvilinear grid (omit together with [fluid] for a solid-only run)."},
+      {"fluid", false, false, "Fluid properties and gravity (omit together with [grid] for a solid-only run)."},
       {"solver", false, false, "Flow-solver numerics (artificial compressibility, dual time stepping)."},
       {"time", true, false, "Physical time."},
       {"boundary", false, false, "Boundary conditions, one sub-table per face."},

@@ -158,4 +158,27 @@ MaterialPoints fill_volume(const SurfaceMesh& surf, double d, double rho0, const
   return pts;
 }
 
+std::size_t add_surface_points(MaterialPoints& p, const SurfaceMesh& surface, double depth) {
+  const std::size_t first = p.size(), interior = p.size();
+  const std::vector<double> area = vertex_areas(surface.vertices, surface.triangles);
+  for (std::size_t v = 0; v < surface.vertices.size(); ++v) {
+    const Vec3& x = surface.vertices[v];
+    std::size_t near = interior;
+    double best = std::numeric_limits<double>::max();
+    for (std::size_t s = 0; s < interior; ++s) {  // brute force: runs once per body
+      const double d = (p.x[s] - x).squaredNorm();
+      if (d < best) best = d, near = s;
+    }
+    double V = 0.0, m = 0.0;
+    if (near < interior) {
+      V = std::min(depth * area[v], 0.5 * p.V0[near]);
+      m = p.m[near] * V / p.V0[near];
+      p.V0[near] -= V;
+      p.m[near] -= m;
+    }
+    p.add(x, m, V);
+  }
+  return first;
+}
+
 }  // namespace hibmpm

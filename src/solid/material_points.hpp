@@ -43,4 +43,11 @@ double kinetic_energy(const MaterialPoints& p);
 MaterialPoints fill_volume(const SurfaceMesh& surface, double spacing, double rho0,
                            const Vec3& lattice_origin = Vec3::Zero(), int subsamples = 4);
 
+/// Makes the surface vertices material points of a volumetric body (the paper's surface MPs,
+/// §3.2), so that surface loads (f_ext per vertex) enter the MPM where they act. Vertex v becomes
+/// point first + v (the returned index). Each takes the volume share depth * A_v (A_v its lumped
+/// area) from the nearest existing point, at most half of that point's volume, with the mass in
+/// proportion: total mass and volume are unchanged.
+std::size_t add_surface_points(MaterialPoints& p, const SurfaceMesh& surface, double depth);
+
 }  // namespace hibmpm

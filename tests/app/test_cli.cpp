@@ -203,3 +203,42 @@ TEST(Cli, SigintWritesCheckpointExits130AndResumes) {
   EXPECT_EQ(a.step, stopped + 2);
   for (const char* name : {"q.p", "q.u", "q.w"}) EXPECT_EQ(a.array(name, dir), b.array(name, ref)) << name;
 }
+
+// Solid-only case (no [grid], no [fluid]): the shipped inflation case, shortened, writes the
+// surface series, the material points, series.csv with pressure and stretch, and summary.json.
+TEST(Cli, SolidOnlyInflationRunWritesSurfacesPointsSeriesSummary) {
+  const fs::path dir = scratch() / "inflation";
+  fs::remove_all(dir);
+  const Result r = run("run " + shipped("inflating_sphere.toml").string() + " --quiet --out " + dir.string() +
+                       " --set time.end=2.0 --set body[0].load.ramp_time=2.0 --set body[0].triangles=320"
+                       " --set output.field_every=20");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"case.toml", "series.csv", "summary.json", "surface.pvd", "points.pvd",
+                        "surfaces/balloon_000000.vtp", "points/balloon_000040.vtu"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_EQ(count_lines(dir / "series.csv"), 1 + 40);
+  std::ifstream in(dir / "series.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find("balloon.pressure"), std::string::npos) << header;
+  EXPECT_NE(header.find("balloon.stretch"), std::string::npos) << header;
+  std::stringstream summary;
+  summary << std::ifstream(dir / "summary.json").rdbuf();
+  EXPECT_NE(summary.str().find("\"solid-only\""), std::string::npos) << summary.str();
+}
+
+TEST(Cli, SolidOnlyBadInputExits2NamingKey) {
+  const std::string c = shipped("inflating_sphere.toml").string();
+  const fs::path out = scratch() / "inflation-bad";
+  fs::remove_all(out);
+  Result r = run("run " + c + " --out " + out.string() + " --set body[0].material.thickness=0.0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("body[0].material.thickness"), std::string::npos) << r.output;
+  r = run("run " + c + " --out " + out.string() + " --set body[0].model=\"rigid\"");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("body[0].model"), std::string::npos) << r.output;
+  r = run("run " + c + " --out " + out.string() + " --set fluid.density=1.0 --set fluid.viscosity=1.0");  // [fluid] without [grid]
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("[grid] and [fluid] go together"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
