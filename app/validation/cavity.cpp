@@ -77,7 +77,7 @@ ValidationResult run_re100(const ValidationContext& ctx) {
     s.params = vf::lid_cavity_params(100.0);
     s.params.tol_residual_abs = 0.0;
     s.params.tol_divergence = 1e-7;
-    s.max_iterations = 40000;
+    s.max_iterations = 5000;  // multigrid cycles (about 250 on 65^3)
     s.relative_drop = 1e-7;
     runs.push_back(vf::lid_cavity_run(ctx.comm, s));
     const StepReport& rep = runs.back().run.report;
@@ -239,12 +239,12 @@ ValidationResult run_re1000(const ValidationContext& ctx) {
   const Reference ref_v = read_reference(dir / "AlbensoederKuhlmann2005_Re1000_Table6_u_along_y.csv", "y",
                                          "u_cube_rigid", 0.5, 1.0, -1.0);
   vf::CavitySetup s;
-  s.n = full ? 65 : 33;
+  s.n = full ? 65 : 49;
   s.stretch = 1.5;
   s.params = vf::lid_cavity_params(1000.0);
   s.params.tol_residual_abs = 0.0;
   s.params.tol_divergence = 1e-6;
-  s.max_iterations = full ? 60000 : 20000;
+  s.max_iterations = 5000;  // multigrid cycles (635 on 65^3)
   s.relative_drop = 1e-5;
   const vf::CavityRun run = vf::lid_cavity_run(ctx.comm, s);
   const StepReport& rep = run.run.report;
@@ -291,13 +291,9 @@ ValidationResult run_re1000(const ValidationContext& ctx) {
       have_ref ? "" : " Reference data missing: " + ref_u.error + " " + ref_v.error,
       std::max(eu, ev) <= 0.02
           ? ""
-          : fmt::format(
-                " The max_err row fails, and the value is the true one. Only {} is run in this mode: the explicit "
-                "pseudo-time solver needs about {} iterations from rest, and a 97^3 run would take hours on two "
-                "cores. The error decreases at about first order with the grid. The largest deviations sit at the "
-                "peaks of the wall jets, where the first-order wall closure of the continuity flux "
-                "(docs/theory.md §10, see cavity_re100) and the momentum dissipation are felt most.",
-                fmt::format("{}^3", s.n), rep.pseudo_iterations));
+          : fmt::format(" The max_err row fails, and the value is the true one: {}^3 is too coarse for this bound "
+                        "(measured: 0.034 on 33^3, 0.015 on 49^3, 0.0078 on 65^3, all with clustering 1.5).",
+                        s.n));
   return r;
 }
 
