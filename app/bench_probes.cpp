@@ -2,9 +2,6 @@
 
 #include <mpi.h>
 
-#include <algorithm>
-#include <chrono>
-
 #include "grid/generators.hpp"
 #include "grid/metrics.hpp"
 
@@ -14,22 +11,6 @@ namespace {
 std::vector<BenchProbe>& registry() {
   static std::vector<BenchProbe> r;
   return r;
-}
-
-// Median wall time of `reps` calls, agreed over ranks (the slowest rank counts).
-template <class F>
-double median_seconds(MPI_Comm comm, int reps, F&& f) {
-  std::vector<double> t;
-  for (int r = 0; r < reps; ++r) {
-    MPI_Barrier(comm);
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    double local = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), worst = 0;
-    MPI_Allreduce(&local, &worst, 1, MPI_DOUBLE, MPI_MAX, comm);
-    t.push_back(worst);
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
 }
 
 const bool grid_probes = register_bench(

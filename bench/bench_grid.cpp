@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "bench_main.hpp"
+
 #include "grid/generators.hpp"
 #include "grid/metrics.hpp"
 
@@ -35,38 +37,13 @@ void metrics_construction(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * g.node_count());
 }
 
-class SilentReporter : public benchmark::BenchmarkReporter {
- public:
-  bool ReportContext(const Context&) override { return true; }
-  void ReportRuns(const std::vector<Run>&) override {}
-};
-
 }  // namespace
 }  // namespace hibmpm
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  hibmpm::PetscSession petsc(&argc, &argv);
-  const bool parallel = hibmpm::mpi_size(PETSC_COMM_WORLD) > 1;
-  struct Case {
-    const char* name;
-    void (*fn)(benchmark::State&);
-    int n;
-    benchmark::IterationCount parallel_iterations;  // half a second to a second on one rank
-  };
-  const Case cases[] = {{"halo_exchange_4_fields", hibmpm::halo_exchange_4_fields, 32, 5000},
-                        {"halo_exchange_4_fields", hibmpm::halo_exchange_4_fields, 64, 500},
-                        {"metrics_construction", hibmpm::metrics_construction, 32, 20},
-                        {"metrics_construction", hibmpm::metrics_construction, 64, 3}};
-  for (const Case& c : cases) {
-    auto* b = benchmark::RegisterBenchmark(c.name, c.fn)->Arg(c.n)->UseRealTime()->Unit(benchmark::kMillisecond);
-    if (parallel) b->Iterations(c.parallel_iterations);
-  }
-  hibmpm::SilentReporter silent;
-  if (hibmpm::mpi_rank(PETSC_COMM_WORLD) == 0)
-    benchmark::RunSpecifiedBenchmarks();
-  else
-    benchmark::RunSpecifiedBenchmarks(&silent);
-  benchmark::Shutdown();
-  return 0;
+  const hibmpm::MpiBenchmark cases[] = {{"halo_exchange_4_fields", hibmpm::halo_exchange_4_fields, 32, 5000},
+                                        {"halo_exchange_4_fields", hibmpm::halo_exchange_4_fields, 64, 500},
+                                        {"metrics_construction", hibmpm::metrics_construction, 32, 20},
+                                        {"metrics_construction", hibmpm::metrics_construction, 64, 3}};
+  return hibmpm::run_mpi_benchmarks(argc, argv, cases);
 }
