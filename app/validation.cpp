@@ -110,4 +110,9 @@ int run_validation(const std::vector<std::string>& names, ValidationMode mode, c
   return failures == 0 ? kExitOk : 1;
 }
 
+std::filesystem::path shared_reference(const std::string& name) {
+  if (const char* env = std::getenv("HIBMPM_SHARED_DIR")) return std::filesystem::path(env) / "reference" / name;
+  return std::filesystem::path(HIBMPM_SOURCE_DIR) / ".." / "shared" / "reference" / name;
+}
+
 }  // namespace hibmpm

@@ -52,6 +52,10 @@ const std::vector<ValidationCase>& validation_cases();
 int run_validation(const std::vector<std::string>& names, ValidationMode mode, const std::filesystem::path& out,
                    MPI_Comm comm);
 
+/// A folder of the shared reference data (../shared/reference/<name> next to
+/// the source tree, or $HIBMPM_SHARED_DIR/reference/<name>).
+std::filesystem::path shared_reference(const std::string& name);
+
 /// Runs a plotting script from tools/ with Debian's python (it has matplotlib).
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args);
 

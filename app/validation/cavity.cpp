@@ -175,11 +175,6 @@ struct Reference {
   std::string error;                 // non-empty: the file could not be read
 };
 
-std::filesystem::path reference_dir() {
-  if (const char* env = std::getenv("HIBMPM_SHARED_DIR")) return std::filesystem::path(env) / "reference/lid_cavity_3d";
-  return std::filesystem::path(HIBMPM_SOURCE_DIR) / "../shared/reference/lid_cavity_3d";
-}
-
 // Columns `coord_col` and `value_col` of an A&K CSV (comment lines start with '#'),
 // mapped to the hibmpm frame: coord -> a + b coord, value -> c value.
 Reference read_reference(const std::filesystem::path& path, const std::string& coord_col, const std::string& value_col,
@@ -232,7 +227,7 @@ double max_deviation(const std::vector<double>& x, const std::vector<double>& f,
 ValidationResult run_re1000(const ValidationContext& ctx) {
   ValidationResult r;
   const bool full = ctx.mode == ValidationMode::full;
-  const auto dir = reference_dir();
+  const auto dir = shared_reference("lid_cavity_3d");
   // Table 5: v_AK(x_AK) -> u(Y = 1/2 - x_AK); Table 6: u_AK(y_AK) -> v(X = y_AK + 1/2) = -u_AK.
   const Reference ref_u = read_reference(dir / "AlbensoederKuhlmann2005_Re1000_Table5_v_along_x.csv", "x",
                                          "v_cube_rigid", 0.5, -1.0, 1.0);

@@ -252,6 +252,79 @@ TaylorGreenRun taylor_green_run(MPI_Comm comm, const TaylorGreenSetup& s) {
   return out;
 }
 
+// ------------------------------------------------- Taylor-Green Re = 1600 ---
+
+namespace {
+// Volume-weighted mean kinetic energy <|v|^2 / 2> over the periodic box (every node once).
+double mean_kinetic_energy(const FlowCase& c) {
+  const FlowState& q = c.solver->state();
+  const Grid& g = *c.grid;
+  double local[2] = {0.0, 0.0}, sum[2];
+  for_each(g.owned(), [&](int i, int j, int k) {
+    const double vol = c.metrics->volume(i, j, k);
+    const double u = q.u(i, j, k), v = q.v(i, j, k), w = q.w(i, j, k);
+    local[0] += vol * 0.5 * (u * u + v * v + w * w);
+    local[1] += vol;
+  });
+  MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, g.comm());
+  return sum[0] / sum[1];
+}
+}  // namespace
+
+TaylorGreen3dRun taylor_green_3d_run(MPI_Comm comm, const TaylorGreen3dSetup& s,
+                                     const std::function<void(int, int)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double L = 2.0 * kPi;
+  const GridRecipe recipe = cartesian_grid({s.n, s.n, s.n}, Vec3(0, 0, 0), Vec3(L, L, L), {true, true, true});
+  FluidParams p = lid_cavity_params(s.re);
+  p.beta = s.beta;
+  p.eps4_momentum = s.eps4_momentum;
+  p.multigrid_levels = s.multigrid_levels;
+  p.max_pseudo_iterations = 200;
+  p.tol_residual_rel = 1e-4;
+  p.tol_residual_abs = 1e-8;
+  p.tol_divergence = 1e-5;
+  p.tol_update = 1e-7;
+  FlowCase c = make_flow_case(comm, recipe, p, BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::periodic));
+  set_initial(c, [](const Vec3& x) {
+    return std::array<double, 4>{
+        (std::cos(2 * x[0]) + std::cos(2 * x[1])) * (std::cos(2 * x[2]) + 2.0) / 16.0,
+        std::sin(x[0]) * std::cos(x[1]) * std::cos(x[2]), -std::cos(x[0]) * std::sin(x[1]) * std::cos(x[2]), 0.0};
+  });
+  TaylorGreen3dRun out;
+  out.t.push_back(0.0);
+  out.energy.push_back(mean_kinetic_energy(c));
+  const int steps = int(std::lround(s.t_end / s.dt));
+  for (int step = 0; step < steps; ++step) {
+    const StepReport r = c.solver->step(s.dt);
+    out.pseudo_iterations += r.pseudo_iterations;
+    if (!r.converged) ++out.unconverged_steps;
+    out.t.push_back(c.solver->time());
+    out.energy.push_back(mean_kinetic_energy(c));
+    const std::size_t m = out.t.size() - 1;
+    out.t_mid.push_back(0.5 * (out.t[m] + out.t[m - 1]));
+    out.dissipation.push_back(-(out.energy[m] - out.energy[m - 1]) / (out.t[m] - out.t[m - 1]));
+    if (progress) progress(step + 1, steps);
+  }
+  // Peak of -dE/dt: the largest sample, refined by the parabola through it and its neighbours.
+  const auto& d = out.dissipation;
+  std::size_t im = 0;
+  for (std::size_t i = 1; i < d.size(); ++i)
+    if (d[i] > d[im]) im = i;
+  out.peak_dissipation = d.empty() ? 0.0 : d[im];
+  out.peak_time = d.empty() ? 0.0 : out.t_mid[im];
+  if (im > 0 && im + 1 < d.size()) {
+    const double a = d[im - 1], b = d[im], cc = d[im + 1], den = a - 2 * b + cc;
+    if (den < 0.0) {
+      const double x = 0.5 * (a - cc) / den;  // offset in samples, |x| <= 1/2
+      out.peak_time += x * s.dt;
+      out.peak_dissipation = b - 0.25 * (a - cc) * x;
+    }
+  }
+  out.wall_seconds = seconds_since(t0);
+  return out;
+}
+
 // -------------------------------------------------------------- Poiseuille ---
 
 PoiseuilleRun poiseuille_run(MPI_Comm comm, const PoiseuilleSetup& s) {

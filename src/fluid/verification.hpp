@@ -124,6 +124,33 @@ struct TaylorGreenRun {
 };
 TaylorGreenRun taylor_green_run(MPI_Comm comm, const TaylorGreenSetup& s);
 
+// ------------------------------------------------- Taylor-Green Re = 1600 ---
+
+/// The 3-D Taylor-Green vortex of the HiOCFD workshop case C3.5 on the
+/// periodic box [0, 2pi)^3 with n^3 nodes: u = sin x cos y cos z,
+/// v = -cos x sin y cos z, w = 0, p = (cos 2x + cos 2y)(cos 2z + 2)/16.
+struct TaylorGreen3dSetup {
+  int n = 64;
+  double re = 1600.0;
+  double dt = 0.05;
+  double t_end = 14.0;
+  double beta = 10.0;
+  // JST in momentum. 0: its numerical dissipation (1/64 moves the 32^3 peak from t = 9.1 to 6.7) is not
+  // needed for stability here, the continuity dissipation suffices.
+  double eps4_momentum = 0.0;
+  int multigrid_levels = 5;
+};
+struct TaylorGreen3dRun {
+  std::vector<double> t, energy;                      // E_k = <|v|^2 / 2> at the step times (t = 0 first)
+  std::vector<double> t_mid, dissipation;             // -dE_k/dt by differences, at the step midpoints
+  double peak_dissipation = 0.0, peak_time = 0.0;     // largest -dE_k/dt and its (parabola-fitted) time
+  int pseudo_iterations = 0, unconverged_steps = 0;   // summed over the steps
+  double wall_seconds = 0.0;
+};
+/// Time marching to t_end; `progress` (may be empty) gets (step, steps) after each step.
+TaylorGreen3dRun taylor_green_3d_run(MPI_Comm comm, const TaylorGreen3dSetup& s,
+                                     const std::function<void(int, int)>& progress = {});
+
 // -------------------------------------------------------------- Poiseuille ---
 
 /// Channel y in [0,1] with ny nodes across (ny - 1 cells), no-slip walls at

@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""Pseudo-iterations and wall time per physical step of the dual time stepping.
+
+usage: bench/pseudo_iterations.py [--ranks N] [--steps S] [--out DIR] [--single-grid]
+
+Runs, with build/bin/hibmpm, S physical steps of the lid-driven cube at
+Re = 1000 (cases/cavity_re1000.toml made unsteady, dt = h on the lid speed,
+so the convective CFL is 1 on every grid) on 33^3, 65^3 and 97^3 nodes, and
+of the 64^3 Taylor-Green vortex at Re = 1600 (dt = 0.05, through its
+validation case, always with multigrid), and prints one
+markdown row per run and a JSON object as the last line. The first step (a
+BDF1 start from rest) is left out of the means.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run(case, sets, out, ranks):
+    cmd = ["mpirun", "--oversubscribe", "-np", str(ranks)] if ranks > 1 else []
+    cmd += [os.path.join(ROOT, "build/bin/hibmpm"), "run", case, "--quiet", "--set", f'output.dir="{out}"']
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, check=True)
+    with open(os.path.join(out, "series.csv")) as f:
+        rows = list(csv.DictReader(f))
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    iters = [int(r["pseudo_iterations"]) for r in rows][1:]
+    return sum(iters) / len(iters), summary["wall_s"] / max(1, summary["steps"]), summary["steps"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--ranks", type=int, default=1)
+    ap.add_argument("--steps", type=int, default=6)
+    ap.add_argument("--out", default="out/bench_pseudo_iterations")
+    ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
+    a = ap.parse_args()
+    levels = "1" if a.single_grid else "6"
+    common = ["time.steady=false", f"time.max_steps={a.steps}", "time.end=1000", "solver.rel_tol=1e-3",
+              "solver.div_tol=1e-4", "solver.max_pseudo_iterations=500", f"solver.multigrid_levels={levels}",
+              "output.field_every=0", "output.checkpoint_every=0"]
+    results = {}
+    print("| case | grid | dt | pseudo iterations per step | wall per step (s) |")
+    print("|---|---|---|---|---|")
+    cavity = os.path.join(ROOT, "cases/cavity_re1000.toml")
+    for n in (33, 65, 97):
+        dt = 1.0 / (n - 1)
+        it, wall, _ = run(cavity, common + [f"grid.nodes=[{n},{n},{n}]", f"time.dt={dt}", "solver.beta=10"],
+                          os.path.join(a.out, f"cavity_{n}"), a.ranks)
+        results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
+        print(f"| cavity Re = 1000 | {n}^3 | {dt:.4g} | {it:.1f} | {wall:.2f} |", flush=True)
+    # The Taylor-Green vortex needs its initial field, which case files do not hold: its validation case runs it.
+    tgv_out = os.path.join(a.out, "tgv_64")
+    cmd = ["mpirun", "--oversubscribe", "-np", str(a.ranks)] if a.ranks > 1 else []
+    subprocess.run(cmd + [os.path.join(ROOT, "build/bin/hibmpm"), "validate", "tgv_re1600", "--full", "--out", tgv_out],
+                   check=True)
+    with open(os.path.join(tgv_out, "results.json")) as f:
+        rows = {r["metric"]: r["value"] for r in json.load(f)["cases"] if r["case"] == "tgv_re1600"}
+    it, wall = rows["pseudo_iterations_per_step"], rows["wall_s_per_step"]
+    results["tgv_64"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
+    print(f"| Taylor-Green Re = 1600 (multigrid) | 64^3 | 0.05 | {it:.1f} | {wall:.2f} |", flush=True)
+    print(json.dumps({"ranks": a.ranks, "multigrid_levels": int(levels), "runs": results}))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
