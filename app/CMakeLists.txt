@@ -1,4 +1,4 @@
-add_executable(hibmpm_cli main.cpp validation.cpp bench_probes.cpp bench_probes_solid.cpp bench_probes_fluid.cpp)
+add_executable(hibmpm_cli main.cpp validation.cpp bench_probes.cpp bench_probes_solid.cpp bench_probes_fluid.cpp bench_probes_ib.cpp)
 file(GLOB HIBMPM_VALIDATION_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
 target_sources(hibmpm_cli PRIVATE ${HIBMPM_VALIDATION_CASES})
 target_include_directories(hibmpm_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

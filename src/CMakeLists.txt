@@ -11,6 +11,6 @@ add_custom_target(hibmpm_version
   COMMENT "Recording the git commit")
 add_dependencies(hibmpm hibmpm_version)
 target_sources(hibmpm PRIVATE ${HIBMPM_VERSION_CPP})
-foreach(dir util grid io fluid solid coupling)
+foreach(dir util grid io fluid ib solid coupling)
   add_subdirectory(${dir})
 endforeach()

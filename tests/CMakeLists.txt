@@ -33,7 +33,7 @@ function(hibmpm_add_test name)
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
-foreach(dir util grid io fluid solid coupling app)
+foreach(dir util grid io fluid ib solid coupling app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

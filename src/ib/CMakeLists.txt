@@ -1,0 +1,2 @@
+target_sources(hibmpm PRIVATE surface.cpp surface_io.cpp triangle_geometry.cpp spatial_index.cpp mesh_checks.cpp
+  classification.cpp)
