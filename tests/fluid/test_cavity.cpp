@@ -41,11 +41,15 @@ TEST(FluidCavity, Re100SteadyConverges) {
 }
 
 // The same physical steps on PETSC_COMM_WORLD (1 or 2 ranks) and, on rank 0,
-// on PETSC_COMM_SELF: every field identical to 1e-10 relative.
-TEST(FluidCavity, RankCountDoesNotChangeTheResult) {
+// on PETSC_COMM_SELF: every field identical to 1e-10 relative, with the
+// single-grid iteration (n = 12 cannot be coarsened) and with FAS multigrid
+// (n = 17: 17, 9, 5), whose coarse levels follow the fine decomposition.
+class FluidCavityRanks : public ::testing::TestWithParam<int> {};
+
+TEST_P(FluidCavityRanks, RankCountDoesNotChangeTheResult) {
   FluidParams p = vf::lid_cavity_params(100.0);
   p.max_pseudo_iterations = 40;
-  const int n = 12, steps = 3;
+  const int n = GetParam(), steps = 3;
   const double dt = 0.05;
   auto run = [&](MPI_Comm comm, std::vector<int>& iters) {
     auto c = vf::make_lid_cavity(comm, n, p);
@@ -72,6 +76,8 @@ TEST(FluidCavity, RankCountDoesNotChangeTheResult) {
     EXPECT_LE(diff, 1e-10 * scale) << names[comp];
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(SingleGridAndMultigrid, FluidCavityRanks, ::testing::Values(12, 17));
 
 }  // namespace
 }  // namespace hibmpm
