@@ -3,4 +3,5 @@ hibmpm_add_test(fluid_taylor_green SOURCES test_taylor_green.cpp LABELS fluid sl
 hibmpm_add_test(fluid_channel_flows SOURCES test_channel_flows.cpp LABELS fluid slow)
 hibmpm_add_test(fluid_cavity SOURCES test_cavity.cpp RANKS 1 2 LABELS fluid)
 hibmpm_add_test(fluid_multigrid SOURCES test_multigrid.cpp RANKS 1 2 LABELS fluid)
+hibmpm_add_test(fluid_multigrid_cavity SOURCES test_multigrid_cavity.cpp RANKS 1 2 LABELS fluid slow)
 hibmpm_add_test(fluid_wall_closures SOURCES test_wall_closures.cpp RANKS 1 2 LABELS fluid slow)

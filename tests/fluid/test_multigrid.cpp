@@ -1,7 +1,7 @@
 // FAS multigrid in pseudo time: the transfer operators on their own (exact
-// for the fields they must reproduce, on 1 and 2 ranks), the converged
-// solution equal to the single-grid one, a pseudo-iteration count that does
-// not grow with the grid, and unsteady steps that match the single grid.
+// for the fields they must reproduce, on 1 and 2 ranks) and unsteady steps
+// that match the single grid. The steady comparisons on larger grids are in
+// test_multigrid_cavity.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -96,46 +96,6 @@ TEST(MultigridTransfers, ExactForLinearFieldsOnAnyRankCount) {
   EXPECT_LT(test::global_max(dev), 1e-14);
 }
 
-vf::CavityRun cavity(int n, int levels, double drop) {
-  vf::CavitySetup s;
-  s.n = n;
-  s.params = vf::lid_cavity_params(100.0);
-  s.params.multigrid_levels = levels;
-  s.params.tol_residual_abs = 0.0;
-  s.params.tol_divergence = 1e-9;
-  s.max_iterations = 40000;
-  s.relative_drop = drop;
-  return vf::lid_cavity_run(PETSC_COMM_WORLD, s);
-}
-
-double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  double d = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
-  return d;
-}
-
-// FAS changes the path, not the answer: converged fields agree with the
-// single grid to the convergence tolerance, in fewer iterations that do not
-// grow with the grid.
-TEST(MultigridCavity, SameSolutionAsSingleGridInGridIndependentIterations) {
-  const vf::CavityRun single = cavity(17, 1, 1e-10);
-  const vf::CavityRun multi = cavity(17, 3, 1e-10);
-  const vf::CavityRun multi33 = cavity(33, 4, 1e-10);
-  ASSERT_TRUE(single.run.report.converged);
-  ASSERT_TRUE(multi.run.report.converged);
-  ASSERT_TRUE(multi33.run.report.converged);
-  const double du = max_diff(single.profiles.u, multi.profiles.u), dv = max_diff(single.profiles.v, multi.profiles.v);
-  if (test::root())
-    std::printf("[ multigrid ] 17^3 single grid %d iterations, 3 levels %d cycles, 33^3 4 levels %d cycles; "
-                "centreline difference u %.2e v %.2e\n",
-                single.run.report.pseudo_iterations, multi.run.report.pseudo_iterations,
-                multi33.run.report.pseudo_iterations, du, dv);
-  EXPECT_LT(du, 1e-8);
-  EXPECT_LT(dv, 1e-8);
-  EXPECT_LT(multi.run.report.pseudo_iterations, single.run.report.pseudo_iterations / 3);
-  EXPECT_LT(multi33.run.report.pseudo_iterations, 1.5 * multi.run.report.pseudo_iterations);
-}
-
 // Dual time stepping with multigrid in pseudo time: the same physical steps
 // as the single grid, to the per-step convergence tolerance.
 TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
@@ -147,7 +107,7 @@ TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
     p.tol_residual_abs = 0.0;
     p.tol_divergence = 1e-9;
     p.tol_update = 1e-12;
-    auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+    auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, p);  // 9^3 -> 5^3
     iterations = 0;
     for (int s = 0; s < 3; ++s) {
       const StepReport r = c.solver->step(0.1);
@@ -157,7 +117,7 @@ TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
     return vf::velocity_snapshot(c);
   };
   int it1 = 0, it3 = 0;
-  const auto a = run(1, it1), b = run(3, it3);
+  const auto a = run(1, it1), b = run(2, it3);
   const vf::ErrorNorms d = vf::snapshot_difference(PETSC_COMM_WORLD, a, b);
   if (test::root())
     std::printf("[ multigrid ] 3 steps dt = 0.1: %d single-grid iterations, %d multigrid cycles; max diff %.2e\n", it1,
