@@ -52,14 +52,16 @@ struct FluidConfig {
   double reference_length = 0.0, reference_velocity = 0.0;
 };
 
+// Initialised members: a solid-only case never reads [solver], and its
+// CaseConfig is still copied whole.
 struct SolverConfig {
   std::string pseudo_scheme, time_scheme;
-  double beta, cfl, vnn, dissipation, momentum_dissipation;
-  bool residual_smoothing;
-  int multigrid_levels;
+  double beta = 0.0, cfl = 0.0, vnn = 0.0, dissipation = 0.0, momentum_dissipation = 0.0;
+  bool residual_smoothing = false;
+  int multigrid_levels = 1;
   std::string multigrid_cycle;
-  int max_pseudo_iterations;
-  double rel_tol, abs_tol, div_tol;
+  int max_pseudo_iterations = 0;
+  double rel_tol = 0.0, abs_tol = 0.0, div_tol = 0.0;
 };
 
 struct TimeConfig {
