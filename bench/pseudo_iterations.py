@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Pseudo-iterations and wall time per physical step of the dual time stepping.
 
-usage: bench/pseudo_iterations.py [--ranks N] [--steps S] [--out DIR] [--single-grid]
+usage: bench/pseudo_iterations.py [--ranks N] [--steps S] [--out DIR] [--single-grid] [--tgv-results JSON]
 
 Runs, with build/bin/hibmpm, S physical steps of the lid-driven cube at
 Re = 1000 (cases/cavity_re1000.toml made unsteady, dt = h on the lid speed,
@@ -41,6 +41,7 @@ def main():
     ap.add_argument("--steps", type=int, default=6)
     ap.add_argument("--out", default="out/bench_pseudo_iterations")
     ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
+    ap.add_argument("--tgv-results", help="results.json of an earlier `hibmpm validate tgv_re1600 --full` to reuse")
     a = ap.parse_args()
     levels = "1" if a.single_grid else "6"
     common = ["time.steady=false", f"time.max_steps={a.steps}", "time.end=1000", "solver.rel_tol=1e-3",
@@ -57,11 +58,14 @@ def main():
         results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
         print(f"| cavity Re = 1000 | {n}^3 | {dt:.4g} | {it:.1f} | {wall:.2f} |", flush=True)
     # The Taylor-Green vortex needs its initial field, which case files do not hold: its validation case runs it.
-    tgv_out = os.path.join(a.out, "tgv_64")
-    cmd = ["mpirun", "--oversubscribe", "-np", str(a.ranks)] if a.ranks > 1 else []
-    subprocess.run(cmd + [os.path.join(ROOT, "build/bin/hibmpm"), "validate", "tgv_re1600", "--full", "--out", tgv_out],
-                   check=True)
-    with open(os.path.join(tgv_out, "results.json")) as f:
+    tgv_json = a.tgv_results
+    if not tgv_json:
+        tgv_out = os.path.join(a.out, "tgv_64")
+        cmd = ["mpirun", "--oversubscribe", "-np", str(a.ranks)] if a.ranks > 1 else []
+        subprocess.run(cmd + [os.path.join(ROOT, "build/bin/hibmpm"), "validate", "tgv_re1600", "--full", "--out",
+                              tgv_out], check=True)
+        tgv_json = os.path.join(tgv_out, "results.json")
+    with open(tgv_json) as f:
         rows = {r["metric"]: r["value"] for r in json.load(f)["cases"] if r["case"] == "tgv_re1600"}
     it, wall = rows["pseudo_iterations_per_step"], rows["wall_s_per_step"]
     results["tgv_64"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}

@@ -9,6 +9,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-1000000}
 source scripts/env.sh
+scripts/setup.sh
+if ! command -v clang++ > /dev/null; then
+  if [ "$(id -u)" = 0 ]; then apt-get install -y clang; else echo "fuzz.sh needs clang: sudo apt-get install -y clang"; exit 2; fi
+fi
 if [ ! -f build-fuzz/build.ninja ]; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHIBMPM_FUZZ=ON \
     -DBUILD_TESTING=OFF -DHIBMPM_BUILD_BENCH=OFF

@@ -3,14 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <limits>
 
 namespace hibmpm {
 
 namespace {
 
 using T = KeyType;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 KeySpec key(std::string path, T type, std::string unit, std::optional<std::string> def, std::string doc) {
   return KeySpec{std::move(path), type, std::move(unit), std::move(def), std::move(doc)};
