@@ -118,6 +118,20 @@ TEST(Cli, BadInputWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A pseudo step far beyond stability: the blow-up is caught within the first
+// physical step and reported with where, how, and what to change (exit 3).
+TEST(Cli, BlowUpExits3WithLocationAndAdvice) {
+  const fs::path out = scratch() / "blowup";
+  fs::remove_all(out);
+  const Result r = run("run " + shipped("demo.toml").string() + " --out " + out.string() +
+                       " --quiet --set solver.cfl=50 --set solver.vnn=50 --set solver.residual_smoothing=false "
+                       "--set solver.multigrid_levels=1");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("residual blow-up"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("worst node"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Advice: lower cfl (now 50)"), std::string::npos) << r.output;
+}
+
 TEST(Cli, UnwritableOutputFolderExits2) {
   const Result r = run("run " + shipped("channel.toml").string() + " --out /proc/hibmpm-forbidden --quiet");
   EXPECT_EQ(r.code, 2) << r.output;
