@@ -33,6 +33,10 @@ void FluidLevel::flags_changed(const BoundaryConditions& bcs) { closure_.build(f
 
 void FluidLevel::apply_boundaries(const BoundaryConditions& bcs, const PseudoProblem& pb) {
   q.exchange();
+  if (immersed_boundary) {
+    immersed_boundary(q);
+    q.exchange();
+  }
   bc_.apply(bcs, pb.bdf, pb.steady ? nullptr : &qn, pb.steady || !pb.have_nm1 ? nullptr : &qnm1, q);
 }
 

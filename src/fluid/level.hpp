@@ -43,8 +43,14 @@ class FluidLevel {
   /// Convective-outflow speeds from level n (once per physical step).
   void begin_step(const BoundaryConditions& bcs) { bc_.begin_step(bcs, qn); }
 
-  /// Exchanges q's ghosts and applies the boundary conditions to it.
+  /// Exchanges q's ghosts, lets the immersed-boundary hook (if any) set the IB and solid
+  /// nodes and exchanges again, then applies the boundary conditions to q.
   void apply_boundaries(const BoundaryConditions& bcs, const PseudoProblem& pb);
+
+  /// Sets the owned IB/solid node values of an exchanged state (NUMERICS §2.6-2.9). Only the
+  /// finest level has one; coarse multigrid levels keep the injected IB values fixed.
+  using ImmersedBoundaryHook = std::function<void(FlowState& q)>;
+  ImmersedBoundaryHook immersed_boundary;
 
   /// R*(Q) = R(Q) + V (a0 Q_t + a1 Q^n + a2 Q^{n-1}) + P into r, with Q_t = q0
   /// under the point-implicit treatment (NUMERICS §1.6.3) and q otherwise, P

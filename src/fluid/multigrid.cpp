@@ -140,6 +140,22 @@ void Multigrid::restrict_flags(const FluidLevel& fine, const BoundaryConditions&
         cf.set(i, j, k, kind);
     });
     cf.exchange();
+    // Injection can put a coarse fluid node next to a coarse solid node (the fine IB layer is
+    // thinner than a coarse cell): such nodes become IB nodes of the coarse level, whose
+    // injected values stay fixed there (no coarse-level reconstruction).
+    std::vector<Int3> promote;
+    for_each(cg.owned(), [&](int i, int j, int k) {
+      if (cf(i, j, k) != NodeKind::fluid) return;
+      for (int c3 = -1; c3 <= 1; ++c3)
+        for (int b = -1; b <= 1; ++b)
+          for (int a = -1; a <= 1; ++a)
+            if (cf(i + a, j + b, k + c3) == NodeKind::solid) {
+              promote.push_back({i, j, k});
+              return;
+            }
+    });
+    for (const Int3& p : promote) cf.set(p[0], p[1], p[2], NodeKind::ib);
+    cf.exchange();
     c->level->flags_changed(bcs);
     finer = &cf;
   }

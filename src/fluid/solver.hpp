@@ -52,6 +52,13 @@ class FluidSolver {
   NodeFlags& flags() { return fine_.flags; }
   void flags_changed();
 
+  /// Immersed boundaries: `hook` sets the owned IB-node values (and the solid nodes) of an
+  /// exchanged state; it runs after every Runge-Kutta stage, before every residual and after
+  /// the multigrid correction, like the boundary conditions (FluidLevel::apply_boundaries).
+  /// Empty: none. Call flags_changed() after changing the flags.
+  using ImmersedBoundaryHook = FluidLevel::ImmersedBoundaryHook;
+  void set_immersed_boundary(ImmersedBoundaryHook hook) { fine_.immersed_boundary = std::move(hook); }
+
   /// Call after setting the initial state: exchanges, applies the BCs, and
   /// makes it the level n of a fresh start (the next step is BDF1).
   void initialize();

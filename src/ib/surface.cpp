@@ -144,6 +144,38 @@ SurfaceMesh cylinder_surface(double radius, double z_lo, double z_hi, int segmen
   return m;
 }
 
+SurfaceMesh tube_surface(double r_inner, double r_outer, double z_lo, double z_hi, int segments, int layers,
+                         const Vec3& centre) {
+  require(r_inner > 0 && r_outer > r_inner && z_hi > z_lo && segments >= 3 && layers >= 1,
+          "tube_surface: 0 < r_inner < r_outer, z_hi > z_lo, segments >= 3, layers >= 1 required");
+  SurfaceMesh m;
+  const int ns = segments;
+  // wall w = 0 (outer), 1 (inner): (layers + 1) rings of ns vertices each
+  auto id = [&](int w, int j, int i) { return (w * (layers + 1) + j) * ns + (i % ns); };
+  for (int w = 0; w < 2; ++w)
+    for (int j = 0; j <= layers; ++j)
+      for (int i = 0; i < ns; ++i) {
+        const double a = 2.0 * std::numbers::pi * i / ns, rr = w == 0 ? r_outer : r_inner;
+        m.vertices.push_back(centre + Vec3(rr * std::cos(a), rr * std::sin(a), z_lo + (z_hi - z_lo) * j / layers));
+      }
+  for (int j = 0; j < layers; ++j)
+    for (int i = 0; i < ns; ++i) {
+      // outer wall faces away from the axis, inner wall towards it
+      m.triangles.push_back({id(0, j, i), id(0, j, i + 1), id(0, j + 1, i + 1)});
+      m.triangles.push_back({id(0, j, i), id(0, j + 1, i + 1), id(0, j + 1, i)});
+      m.triangles.push_back({id(1, j, i), id(1, j + 1, i + 1), id(1, j, i + 1)});
+      m.triangles.push_back({id(1, j, i), id(1, j + 1, i), id(1, j + 1, i + 1)});
+    }
+  for (int i = 0; i < ns; ++i) {
+    // annular caps: bottom faces -z, top +z
+    m.triangles.push_back({id(0, 0, i), id(1, 0, i), id(1, 0, i + 1)});
+    m.triangles.push_back({id(0, 0, i), id(1, 0, i + 1), id(0, 0, i + 1)});
+    m.triangles.push_back({id(0, layers, i), id(1, layers, i + 1), id(1, layers, i)});
+    m.triangles.push_back({id(0, layers, i), id(0, layers, i + 1), id(1, layers, i + 1)});
+  }
+  return m;
+}
+
 SurfaceMesh torus_surface(double R, double r, int n_major, int n_minor, const Vec3& centre) {
   require(R > r && r > 0 && n_major >= 3 && n_minor >= 3, "torus_surface: R > r > 0, n_major, n_minor >= 3 required");
   SurfaceMesh m;

@@ -34,6 +34,11 @@ SurfaceMesh box_surface(const Vec3& lo, const Vec3& hi, int n = 1);
 /// `layers` along the axis, caps triangulated in `rings` concentric rings.
 SurfaceMesh cylinder_surface(double radius, double z_lo, double z_hi, int segments, int layers, int rings = 1,
                              const Vec3& centre = Vec3::Zero());
+/// Closed thick-walled tube along z (the solid between r_inner and r_outer, z in [z_lo, z_hi]):
+/// outer wall facing away from the axis, inner wall towards it, annular caps; `segments`
+/// around, `layers` along the axis. A fixed outer cylinder whose fluid lies inside it.
+SurfaceMesh tube_surface(double r_inner, double r_outer, double z_lo, double z_hi, int segments, int layers,
+                         const Vec3& centre = Vec3::Zero());
 /// Torus around the z axis: tube centre radius R, tube radius r, n_major x n_minor quads
 /// (two triangles each). Vertices lie on the analytic torus.
 SurfaceMesh torus_surface(double R, double r, int n_major, int n_minor, const Vec3& centre = Vec3::Zero());

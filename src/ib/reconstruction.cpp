@@ -1,0 +1,382 @@
+#include "ib/reconstruction.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "util/errors.hpp"
+
+namespace hibmpm {
+
+BodyKinematics rigid_fields(const std::vector<RigidMotion>& motion) {
+  BodyKinematics k;
+  k.velocity = [motion](int b, const Vec3& x) { return motion.at(b).velocity_at(x); };
+  k.acceleration = [motion](int b, const Vec3& x) { return motion.at(b).acceleration_at(x); };
+  return k;
+}
+
+namespace {
+
+// Trilinear shape functions of the cell corners a = i + 2 j + 4 k at local coordinates xi.
+void shape(const Vec3& xi, std::array<double, 8>& N, std::array<Vec3, 8>& dN) {
+  for (int a = 0; a < 8; ++a) {
+    const int b[3] = {a & 1, (a >> 1) & 1, (a >> 2) & 1};
+    double f[3], df[3];
+    for (int d = 0; d < 3; ++d) {
+      f[d] = b[d] ? xi[d] : 1.0 - xi[d];
+      df[d] = b[d] ? 1.0 : -1.0;
+    }
+    N[a] = f[0] * f[1] * f[2];
+    dN[a] = Vec3(df[0] * f[1] * f[2], f[0] * df[1] * f[2], f[0] * f[1] * df[2]);
+  }
+}
+
+// Longest (shortest) edge between ghosted node (i,j,k) and its six index neighbours inside the patch.
+double node_spacing(const Grid& g, const Int3& ijk, bool shortest = false) {
+  const Vec3 x = g.x(ijk[0], ijk[1], ijk[2]);
+  double h = shortest ? std::numeric_limits<double>::infinity() : 0.0;
+  for (int d = 0; d < 3; ++d)
+    for (int s = -1; s <= 1; s += 2) {
+      Int3 n = ijk;
+      n[d] += s;
+      if (!g.ghosted().contains(n[0], n[1], n[2])) continue;
+      const double e = (g.x(n[0], n[1], n[2]) - x).norm();
+      h = shortest ? std::min(h, e) : std::max(h, e);
+    }
+  return h;
+}
+
+bool kinds_ok(const NodeFlags& flags, const CellStencil& st, bool fluid_only) {
+  for (int a = 0; a < 8; ++a) {
+    const auto k = flags.data()[st.offset[a]];
+    if (fluid_only ? k != std::uint8_t(NodeKind::fluid) : !flags.valid(st.offset[a])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p, int radius) {
+  CellStencil out;
+  const Box& gb = g.ghosted();
+  std::array<double, 8> N;
+  std::array<Vec3, 8> dN;
+  std::array<Vec3, 8> xc;
+  // Cells ordered by their index distance from `near` (fixed order: deterministic choice on
+  // shared faces, where the interpolants of both cells agree anyway).
+  std::vector<std::pair<int, Int3>> cand;
+  for (int c = near[2] - radius; c < near[2] + radius; ++c)
+    for (int b = near[1] - radius; b < near[1] + radius; ++b)
+      for (int a = near[0] - radius; a < near[0] + radius; ++a) {
+        const int da = std::abs(2 * (a - near[0]) + 1), db = std::abs(2 * (b - near[1]) + 1),
+                  dc = std::abs(2 * (c - near[2]) + 1);
+        cand.push_back({da * da + db * db + dc * dc, Int3{a, b, c}});
+      }
+  std::stable_sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [key, lo] : cand) {
+          if (!gb.contains(lo[0], lo[1], lo[2]) || !gb.contains(lo[0] + 1, lo[1] + 1, lo[2] + 1)) continue;
+          Aabb box;
+          for (int q = 0; q < 8; ++q) {
+            xc[q] = g.x(lo[0] + (q & 1), lo[1] + ((q >> 1) & 1), lo[2] + ((q >> 2) & 1));
+            box.add(xc[q]);
+          }
+          const double tol = 1e-10 * (box.hi - box.lo).norm();
+          if (((p.array() < box.lo.array() - tol) || (p.array() > box.hi.array() + tol)).any()) continue;
+          Vec3 xi(0.5, 0.5, 0.5);
+          bool ok = false;
+          for (int it = 0; it < 30; ++it) {
+            shape(xi, N, dN);
+            Vec3 r = -p;
+            Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+            for (int q = 0; q < 8; ++q) {
+              r += N[q] * xc[q];
+              J += xc[q] * dN[q].transpose();
+            }
+            const Vec3 dxi = J.fullPivLu().solve(-r);
+            xi += dxi;
+            if (!xi.allFinite() || xi.cwiseAbs().maxCoeff() > 10.0) break;
+            if (dxi.cwiseAbs().maxCoeff() < 1e-14) {
+              ok = true;
+              break;
+            }
+          }
+          if (!ok || (xi.array() < -1e-10).any() || (xi.array() > 1.0 + 1e-10).any()) continue;
+          xi = xi.cwiseMax(0.0).cwiseMin(1.0);
+          shape(xi, N, dN);
+          for (int q = 0; q < 8; ++q) {
+            out.offset[q] = g.offset(lo[0] + (q & 1), lo[1] + ((q >> 1) & 1), lo[2] + ((q >> 2) & 1));
+            out.weight[q] = N[q];
+          }
+          out.corner = lo;
+          out.valid = true;
+          return out;
+  }
+  return out;
+}
+
+IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, const std::vector<SurfaceMesh>& bodies,
+                                   const std::vector<IbNode>& ib_nodes, const ReconstructionOptions& opt)
+    : grid_(grid) {
+  const Grid& g = grid_;
+  ReconstructionStats local;
+  targets_.reserve(ib_nodes.size());
+  for (const IbNode& ib : ib_nodes) {
+    Target t;
+    t.node = g.offset(ib.ijk[0], ib.ijk[1], ib.ijk[2]);
+    t.body = ib.body;
+    t.x_g = ib.point;
+    const Vec3 xb = g.x(ib.ijk[0], ib.ijk[1], ib.ijk[2]);
+    // the shortest edge: a probe of length <= 2 h_b stays within two index steps (ghost layers)
+    const double hb = node_spacing(g, ib.ijk, true);
+    t.d_b = (xb - ib.point).norm();
+    // NUMERICS §2.5: the direction x_G -> x_b (= the triangle normal where the projection exists,
+    // the paper's fallback line to the nearest surface point where it does not).
+    t.normal = t.d_b > 1e-12 * hb ? Vec3((xb - ib.point) / t.d_b) : ib.normal;
+    if (!ib.projection) ++local.fallback;
+    CellStencil second;
+    double s_second = 0.0;
+    bool found = false;
+    for (double lam = opt.probe_start; lam <= opt.probe_max + 1e-12; lam += opt.probe_step) {
+      const double s = t.d_b + lam * hb;
+      const CellStencil st = locate_in_cells(g, ib.ijk, t.x_g + s * t.normal, 2);
+      if (!st.valid) continue;
+      // the IB node itself may sit in the cell of its own probe: then it is not all-fluid
+      if (kinds_ok(flags, st, true)) {
+        t.stencil = st;
+        t.s_c = s;
+        found = true;
+        break;
+      }
+      if (!second.valid && kinds_ok(flags, st, false)) {
+        second = st;
+        s_second = s;
+      }
+    }
+    if (found) {
+      ++local.all_fluid;
+    } else if (second.valid) {
+      t.stencil = second;
+      t.s_c = s_second;
+      ++local.with_ib;
+    } else {
+      t.s_c = t.d_b;
+      ++local.no_stencil;
+    }
+    local.max_probe_over_h = std::max(local.max_probe_over_h, (t.s_c - t.d_b) / hb);
+    targets_.push_back(t);
+  }
+  local.ib_nodes = static_cast<long long>(ib_nodes.size());
+
+  // Solid nodes near a body get that body's velocity (NUMERICS §2.9 field extension): the body
+  // with the nearest surface point within 3 grid spacings; deeper nodes only when there is one body.
+  std::vector<TriangleBins> bins;
+  bins.reserve(bodies.size());
+  for (const SurfaceMesh& b : bodies) bins.emplace_back(b.vertices, b.triangles);
+  for_each(g.owned(), [&](int i, int j, int k) {
+    const auto o = g.offset(i, j, k);
+    if (flags(i, j, k) != NodeKind::solid) return;
+    const Vec3 x = g.x(i, j, k);
+    const double radius = 3.0 * node_spacing(g, {i, j, k});
+    int best = -1;
+    double dbest = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+      const TriangleBins::Closest c = bins[b].closest(x, radius);
+      if (c.triangle >= 0 && c.at.distance2 < dbest) {
+        dbest = c.at.distance2;
+        best = static_cast<int>(b);
+      }
+    }
+    if (best < 0 && bodies.size() == 1) best = 0;
+    if (best >= 0) solids_.push_back({o, best, x});
+  });
+  local.solid_set = static_cast<long long>(solids_.size());
+
+  long long cnt[6] = {local.ib_nodes, local.all_fluid, local.with_ib, local.no_stencil, local.fallback, local.solid_set};
+  long long sum[6];
+  MPI_Allreduce(cnt, sum, 6, MPI_LONG_LONG, MPI_SUM, g.comm());
+  stats_.ib_nodes = sum[0];
+  stats_.all_fluid = sum[1];
+  stats_.with_ib = sum[2];
+  stats_.no_stencil = sum[3];
+  stats_.fallback = sum[4];
+  stats_.solid_set = sum[5];
+  MPI_Allreduce(&local.max_probe_over_h, &stats_.max_probe_over_h, 1, MPI_DOUBLE, MPI_MAX, g.comm());
+  buffer_.resize(targets_.size());
+}
+
+void IbReconstruction::apply(FlowState& q) const {
+  if (!kin_.velocity) throw std::logic_error("IbReconstruction::apply: no body kinematics set");
+  const double* P = q.p.data();
+  const double* U = q.u.data();
+  const double* V = q.v.data();
+  const double* W = q.w.data();
+  for (std::size_t n = 0; n < targets_.size(); ++n) {
+    const Target& t = targets_[n];
+    const Vec3 ug = kin_.velocity(t.body, t.x_g);
+    if (!t.stencil.valid) {
+      buffer_[n] = {P[t.node], ug[0], ug[1], ug[2]};
+      continue;
+    }
+    double pc = 0.0;
+    Vec3 uc = Vec3::Zero();
+    for (int a = 0; a < 8; ++a) {
+      const auto o = t.stencil.offset[a];
+      const double w = t.stencil.weight[a];
+      pc += w * P[o];
+      uc += w * Vec3(U[o], V[o], W[o]);
+    }
+    // NUMERICS §2.6 linear: u_b = u_G + d_b / s_c (u_c - u_G)
+    const Vec3 ub = ug + (t.d_b / t.s_c) * (uc - ug);
+    // NUMERICS §2.7: dp/dn = -a . n  =>  p_b = p_c + (a . n) (s_c - d_b)
+    double pb = pc;
+    if (kin_.acceleration) pb += kin_.acceleration(t.body, t.x_g).dot(t.normal) * (t.s_c - t.d_b);
+    buffer_[n] = {pb, ub[0], ub[1], ub[2]};
+  }
+  for (std::size_t n = 0; n < targets_.size(); ++n)
+    for (int c = 0; c < 4; ++c) q[c].data()[targets_[n].node] = buffer_[n][c];
+  for (const SolidNode& s : solids_) {
+    const Vec3 v = kin_.velocity(s.body, s.x);
+    for (int c = 0; c < 3; ++c) q[c + 1].data()[s.node] = v[c];
+  }
+}
+
+// ------------------------------------------------------------------ forces ---
+
+SurfaceTraction surface_traction(const Grid& g, const NodeFlags& flags, const FlowState& q, const SurfaceMesh& body,
+                                 int body_index, const BodyKinematics& kin, double reynolds, const Vec3& center,
+                                 double probe) {
+  const std::size_t M = body.triangles.size();
+  SurfaceTraction out;
+  out.traction.assign(M, Vec3::Zero());
+  out.pressure.assign(M, 0.0);
+  // One probe spacing for the whole body (rank independent): the longest grid edge at the owned
+  // nodes within the body's bounding box grown by 3 edges, maximised over the ranks.
+  const Aabb bb = bounding_box(body.vertices);
+  double hmax_all = 0.0;
+  for_each(g.owned(), [&](int i, int j, int k) { hmax_all = std::max(hmax_all, node_spacing(g, {i, j, k})); });
+  MPI_Allreduce(MPI_IN_PLACE, &hmax_all, 1, MPI_DOUBLE, MPI_MAX, g.comm());
+  const Aabb near = bb.grown(3.0 * hmax_all);
+  double h = 0.0;
+  for_each(g.owned(), [&](int i, int j, int k) {
+    const Vec3 x = g.x(i, j, k);
+    if ((x.array() >= near.lo.array()).all() && (x.array() <= near.hi.array()).all())
+      h = std::max(h, node_spacing(g, {i, j, k}));
+  });
+  MPI_Allreduce(MPI_IN_PLACE, &h, 1, MPI_DOUBLE, MPI_MAX, g.comm());
+  const double d = probe * h;
+
+  // Buckets of the owned nodes (edge h_max): the nearest owned node to a point within one
+  // bucket edge is in the 27 buckets around it.
+  Aabb ob;
+  for_each(g.owned(), [&](int i, int j, int k) { ob.add(g.x(i, j, k)); });
+  const double cell = std::max(hmax_all, 1e-300);
+  Int3 nb;
+  for (int a = 0; a < 3; ++a) nb[a] = std::max(1, static_cast<int>(std::ceil((ob.hi[a] - ob.lo[a]) / cell)) + 1);
+  std::vector<std::vector<Int3>> bucket(static_cast<std::size_t>(nb[0]) * nb[1] * nb[2]);
+  auto bucket_of = [&](const Vec3& x, Int3& b) {
+    for (int a = 0; a < 3; ++a) b[a] = static_cast<int>(std::floor((x[a] - ob.lo[a]) / cell));
+  };
+  auto bid = [&](const Int3& b) { return (static_cast<std::size_t>(b[2]) * nb[1] + b[1]) * nb[0] + b[0]; };
+  for_each(g.owned(), [&](int i, int j, int k) {
+    Int3 b;
+    bucket_of(g.x(i, j, k), b);
+    for (int a = 0; a < 3; ++a) b[a] = std::clamp(b[a], 0, nb[a] - 1);
+    bucket[bid(b)].push_back({i, j, k});
+  });
+  const Int3 n = g.n();
+  auto nearest = [&](const Vec3& p, Int3& best, double& dbest) {
+    dbest = std::numeric_limits<double>::infinity();
+    Int3 b0;
+    bucket_of(p, b0);
+    for (int c = b0[2] - 1; c <= b0[2] + 1; ++c)
+      for (int b = b0[1] - 1; b <= b0[1] + 1; ++b)
+        for (int a = b0[0] - 1; a <= b0[0] + 1; ++a) {
+          if (a < 0 || b < 0 || c < 0 || a >= nb[0] || b >= nb[1] || c >= nb[2]) continue;
+          for (const Int3& ijk : bucket[bid({a, b, c})]) {
+            const double dd = (g.x(ijk[0], ijk[1], ijk[2]) - p).squaredNorm();
+            const long long gi = (1LL * ijk[2] * n[1] + ijk[1]) * n[0] + ijk[0];
+            const long long gb = (1LL * best[2] * n[1] + best[1]) * n[0] + best[0];
+            if (dd < dbest || (dd == dbest && gi < gb)) {
+              dbest = dd;
+              best = ijk;
+            }
+          }
+        }
+  };
+
+  // Claim: the rank owning the nearest node to the first probe (ties: lowest global index).
+  std::vector<Vec3> x1(M), nm(M), xm(M);
+  std::vector<Int3> near_node(M);
+  struct DI {
+    double d;
+    int i;
+  };
+  std::vector<DI> mine(M), glob(M);
+  for (std::size_t m = 0; m < M; ++m) {
+    const Tri& t = body.triangles[m];
+    xm[m] = (body.vertices[t[0]] + body.vertices[t[1]] + body.vertices[t[2]]) / 3.0;
+    nm[m] = triangle_normal(body.vertices, t);
+    x1[m] = xm[m] + d * nm[m];
+    double dd;
+    near_node[m] = {0, 0, 0};
+    nearest(x1[m], near_node[m], dd);
+    const long long gi = (1LL * near_node[m][2] * n[1] + near_node[m][1]) * n[0] + near_node[m][0];
+    mine[m] = {std::isfinite(dd) ? dd : std::numeric_limits<double>::max(),
+               std::isfinite(dd) ? static_cast<int>(gi) : std::numeric_limits<int>::max()};
+  }
+  MPI_Allreduce(mine.data(), glob.data(), static_cast<int>(M), MPI_DOUBLE_INT, MPI_MINLOC, g.comm());
+  // MINLOC breaks distance ties by the smaller index: exactly the rule above.
+  std::vector<double> buf(4 * M, 0.0);
+  long long located = 0;
+  const double inv_re = 1.0 / reynolds;
+  auto sample = [&](const CellStencil& st, double& p, Vec3& v) {
+    p = 0.0;
+    v.setZero();
+    for (int a = 0; a < 8; ++a) {
+      const auto o = st.offset[a];
+      p += st.weight[a] * q.p.data()[o];
+      v += st.weight[a] * Vec3(q.u.data()[o], q.v.data()[o], q.w.data()[o]);
+    }
+  };
+  for (std::size_t m = 0; m < M; ++m) {
+    if (glob[m].i != mine[m].i || glob[m].d != mine[m].d || mine[m].d == std::numeric_limits<double>::max()) continue;
+    const CellStencil s1 = locate_in_cells(g, near_node[m], x1[m], 2);
+    if (!s1.valid || !kinds_ok(flags, s1, false)) continue;
+    const CellStencil s2 = locate_in_cells(g, near_node[m], xm[m] + 2.0 * d * nm[m], 2);
+    const bool two = s2.valid && kinds_ok(flags, s2, false);
+    double p1, p2;
+    Vec3 v1, v2;
+    sample(s1, p1, v1);
+    // Relative to the body's own velocity field at the probe points (rigid motion has no
+    // strain rate): w = v - v_body vanishes on the wall and div w = 0 gives dw_n/dn = 0, so the
+    // viscous traction is Re^-1 dw_t/dn exactly. (v1 - u_G) of NUMERICS §2.11 would miss the
+    // -omega x n term of a rotating body.
+    Vec3 dvdn = (v1 - kin.velocity(body_index, x1[m])) / d;
+    if (two) {
+      sample(s2, p2, v2);
+      const Vec3 x2 = xm[m] + 2.0 * d * nm[m];
+      dvdn = (4.0 * (v1 - kin.velocity(body_index, x1[m])) - (v2 - kin.velocity(body_index, x2))) / (2.0 * d);
+    }
+    const Vec3 dvt = dvdn - dvdn.dot(nm[m]) * nm[m];
+    double pw = p1;
+    if (kin.acceleration) pw += kin.acceleration(body_index, xm[m]).dot(nm[m]) * d;
+    const Vec3 t = -pw * nm[m] + inv_re * dvt;
+    buf[4 * m] = pw;
+    for (int c = 0; c < 3; ++c) buf[4 * m + 1 + c] = t[c];
+    ++located;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, buf.data(), static_cast<int>(4 * M), MPI_DOUBLE, MPI_SUM, g.comm());
+  MPI_Allreduce(&located, &out.located, 1, MPI_LONG_LONG, MPI_SUM, g.comm());
+  for (std::size_t m = 0; m < M; ++m) {
+    out.pressure[m] = buf[4 * m];
+    out.traction[m] = Vec3(buf[4 * m + 1], buf[4 * m + 2], buf[4 * m + 3]);
+    const Vec3 f = out.traction[m] * triangle_area(body.vertices, body.triangles[m]);
+    out.force += f;
+    out.torque += (xm[m] - center).cross(f);
+  }
+  return out;
+}
+
+}  // namespace hibmpm

@@ -1,0 +1,139 @@
+#pragma once
+// Sharp-interface reconstruction at the IB nodes (NUMERICS §2.5-2.8; paper §3.4): the velocity
+// of every IB node by linear interpolation along the surface normal between the surface point
+// x_G (body velocity) and a probe point x_c further out (fluid velocity interpolated
+// trilinearly in the host cell of x_c, located in index space), the pressure from the Neumann
+// condition of the normal momentum equation dp/dn = -a_body . n, and the rigid-body velocity
+// field extended into the solid nodes (§2.9). Surface forces per triangle (§2.11).
+//
+// Everything is set up once per classification (the probe stencils depend on the flags and the
+// IB records only); apply() is cheap and is called after every Runge-Kutta stage through the
+// flow solver's immersed-boundary hook. New values are computed from the old state of every
+// node first and written afterwards, so the result does not depend on the decomposition.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "fluid/flags.hpp"
+#include "fluid/state.hpp"
+#include "grid/grid.hpp"
+#include "ib/classification.hpp"
+#include "ib/spatial_index.hpp"
+#include "ib/surface.hpp"
+
+namespace hibmpm {
+
+/// Rigid-body motion: v = U + omega x (x - c), a = A + alpha x (x - c) + omega x (omega x (x - c)).
+struct RigidMotion {
+  Vec3 velocity{0.0, 0.0, 0.0};
+  Vec3 angular_velocity{0.0, 0.0, 0.0};
+  Vec3 center{0.0, 0.0, 0.0};
+  Vec3 acceleration{0.0, 0.0, 0.0};
+  Vec3 angular_acceleration{0.0, 0.0, 0.0};
+  Vec3 velocity_at(const Vec3& x) const { return velocity + angular_velocity.cross(x - center); }
+  Vec3 acceleration_at(const Vec3& x) const {
+    const Vec3 r = x - center;
+    return acceleration + angular_acceleration.cross(r) + angular_velocity.cross(angular_velocity.cross(r));
+  }
+};
+
+/// Velocity (or acceleration) of body `body` at the surface point x. Any field works (the tests
+/// use general linear fields); rigid_fields() builds them from RigidMotion.
+using BodyField = std::function<Vec3(int body, const Vec3& x)>;
+struct BodyKinematics {
+  BodyField velocity;
+  BodyField acceleration;  // empty: zero acceleration (fixed or uniformly moving body), dp/dn = 0
+};
+BodyKinematics rigid_fields(const std::vector<RigidMotion>& motion);
+
+struct ReconstructionOptions {
+  /// First probe distance beyond the IB node, d_i = probe_start * h_b (h_b: shortest grid edge
+  /// at the node); increased by probe_step * h_b until the host cell has 8 fluid nodes. The host
+  /// cell must lie within two index steps of the node (the ghost layers), hence probe_max <= 2.
+  double probe_start = 1.0;
+  double probe_step = 0.1;
+  double probe_max = 2.0;
+};
+
+/// Trilinear interpolation stencil of a point in a cell of the ghosted patch.
+struct CellStencil {
+  std::array<std::ptrdiff_t, 8> offset{};  // local offsets of the 8 cell nodes
+  std::array<double, 8> weight{};          // trilinear weights (sum 1; exact for linear fields in x)
+  Int3 corner{0, 0, 0};                    // lower corner (global index)
+  bool valid = false;
+};
+/// Locates p in the cells with lower corner within `radius` index steps of `near` (ghosted
+/// patch only) by Newton inversion of the trilinear map; the first cell (fixed order) whose
+/// local coordinates lie in [0, 1]^3 (tolerance 1e-10). Invalid stencil if none.
+CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p, int radius = 2);
+
+struct ReconstructionStats {
+  long long ib_nodes = 0;
+  long long all_fluid = 0;    // host cell of 8 fluid nodes (the rule)
+  long long with_ib = 0;      // no all-fluid host cell within probe_max: fluid/IB/boundary nodes (iterated)
+  long long no_stencil = 0;   // not even that: the IB node keeps the surface value (counted, should be 0)
+  long long fallback = 0;     // normal projection does not exist (edge/vertex closest point)
+  double max_probe_over_h = 0.0;
+  long long solid_set = 0;    // solid nodes given a body velocity
+};
+
+class IbReconstruction {
+ public:
+  /// Builds the stencils of the owned IB nodes of a classification (flags exchanged).
+  IbReconstruction(const Grid& grid, const NodeFlags& flags, const std::vector<SurfaceMesh>& bodies,
+                   const std::vector<IbNode>& ib_nodes, const ReconstructionOptions& opt = {});
+
+  void set_kinematics(const BodyKinematics& k) { kin_ = k; }
+  const BodyKinematics& kinematics() const { return kin_; }
+
+  /// Sets the owned IB nodes (p, u, v, w) and the owned solid nodes (velocity = body field)
+  /// from q's current values; q must be exchanged. Ghosts are not updated.
+  void apply(FlowState& q) const;
+
+  const ReconstructionStats& stats() const { return stats_; }  // global sums (max for the ratio)
+
+  struct Target {
+    std::ptrdiff_t node;  // local offset of the IB node
+    int body;
+    Vec3 x_g, normal;     // surface point and unit direction x_G -> node (NUMERICS §2.5)
+    double d_b, s_c;      // distances of the node and of the probe from x_G
+    CellStencil stencil;
+  };
+  const std::vector<Target>& targets() const { return targets_; }
+
+ private:
+  const Grid& grid_;
+  BodyKinematics kin_;
+  std::vector<Target> targets_;
+  struct SolidNode {
+    std::ptrdiff_t node;
+    int body;
+    Vec3 x;
+  };
+  std::vector<SolidNode> solids_;
+  ReconstructionStats stats_;
+  mutable std::vector<std::array<double, 4>> buffer_;
+};
+
+// ------------------------------------------------------------------ forces ---
+
+struct SurfaceTraction {
+  std::vector<Vec3> traction;  // per triangle of the body (t = -p n + Re^-1 dv_t/dn)
+  std::vector<double> pressure;
+  Vec3 force{0.0, 0.0, 0.0};   // sum t dS
+  Vec3 torque{0.0, 0.0, 0.0};  // sum (x_m - center) x t dS
+  long long located = 0;       // triangles whose probes were found in the grid
+};
+
+/// NUMERICS §2.11 probe method: from each centroid x_m step along n_m to x_m + d n_m and
+/// x_m + 2 d n_m (d = probe * local grid spacing), interpolate p and v there trilinearly from
+/// fluid/IB nodes, p_m = p_1 + (a . n) d (two-point extrapolation in p is not used: dp/dn is
+/// known), dv_t/dn from the second-order one-sided difference [4 (v1 - u) - (v2 - u)] / (2 d).
+/// Triangles are handled by the rank owning the node nearest to the first probe; results are
+/// summed over the ranks (every rank returns the same numbers). Collective.
+SurfaceTraction surface_traction(const Grid& grid, const NodeFlags& flags, const FlowState& q,
+                                 const SurfaceMesh& body, int body_index, const BodyKinematics& kin,
+                                 double reynolds, const Vec3& center, double probe = 1.5);
+
+}  // namespace hibmpm

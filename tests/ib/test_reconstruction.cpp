@@ -1,0 +1,131 @@
+// IB reconstruction (NUMERICS §2.5-2.8): exact for linear velocity fields near a tilted plane
+// and a sphere on a stretched grid (trilinear host-cell interpolation in index space reproduces
+// linear fields on any cell, and the normal-line interpolation is exact for them); the pressure
+// Neumann condition exact for a linear pressure whose normal gradient is -a . n; circular
+// Couette flow between two immersed cylinders identical on 1 and 2 ranks (its order:
+// test_couette_ib.cpp).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "fluid/state.hpp"
+#include "grid/petsc.hpp"
+#include "grid/generators.hpp"
+#include "grid/metrics.hpp"
+#include "ib/classification.hpp"
+#include "ib/reconstruction.hpp"
+#include "ib/verification.hpp"
+
+namespace hibmpm {
+namespace {
+
+const Eigen::Matrix3d kG = (Eigen::Matrix3d() << 0.3, -1.2, 0.7, 0.9, 0.2, -0.4, -0.5, 1.1, 0.6).finished();
+const Vec3 kU0(0.2, -0.3, 0.5), kGradP(0.8, -1.5, 0.4);
+
+Vec3 linear_velocity(const Vec3& x) { return kU0 + kG * x; }
+double linear_pressure(const Vec3& x) { return 1.3 + kGradP.dot(x); }
+
+struct Exactness {
+  double err_u = 0.0, err_p = 0.0;
+  ReconstructionStats stats;
+};
+
+// Fluid nodes hold the linear fields, IB nodes start from garbage; the reconstruction is
+// applied until it stops changing (stencils that contain IB nodes converge iteratively).
+Exactness check_linear(const SurfaceMesh& body) {
+  std::array<Stretching, 3> st{};
+  for (auto& a : st) a = Stretching{Stretching::Kind::both_ends, 1.2, 0.5};
+  const GridRecipe recipe = cartesian_grid({21, 19, 17}, Vec3(0, 0, 0), Vec3(1, 1.1, 0.9), {false, false, false}, st);
+  Grid grid(MPI_COMM_WORLD, recipe.layout, recipe.map);
+  NodeFlags flags(grid);
+  IbClassifier cls(grid);
+  const std::vector<SurfaceMesh> bodies{body};
+  const IbClassifier::Result res = cls.classify(bodies, flags);
+  IbReconstruction rec(grid, flags, bodies, res.ib_nodes);
+  BodyKinematics kin;
+  kin.velocity = [](int, const Vec3& x) { return linear_velocity(x); };
+  kin.acceleration = [](int, const Vec3&) { return Vec3(-kGradP); };  // dp/dn = -a.n = gradp.n
+  rec.set_kinematics(kin);
+  FlowState q(grid, "");
+  for_each(grid.ghosted(), [&](int i, int j, int k) {
+    const Vec3 x = grid.x(i, j, k), v = linear_velocity(x);
+    const bool ib = flags(i, j, k) == NodeKind::ib;
+    q.p(i, j, k) = ib ? 7.0 : linear_pressure(x);
+    for (int c = 0; c < 3; ++c) q[c + 1](i, j, k) = ib ? -3.0 : v[c];
+  });
+  q.exchange();
+  for (int it = 0; it < 60; ++it) {
+    rec.apply(q);
+    q.exchange();
+  }
+  Exactness e;
+  for (const IbNode& n : res.ib_nodes) {
+    const Vec3 x = grid.x(n.ijk[0], n.ijk[1], n.ijk[2]), v = linear_velocity(x);
+    for (int c = 0; c < 3; ++c) e.err_u = std::max(e.err_u, std::fabs(q[c + 1](n.ijk[0], n.ijk[1], n.ijk[2]) - v[c]));
+    e.err_p = std::max(e.err_p, std::fabs(q.p(n.ijk[0], n.ijk[1], n.ijk[2]) - linear_pressure(x)));
+  }
+  double g[2] = {e.err_u, e.err_p};
+  MPI_Allreduce(MPI_IN_PLACE, g, 2, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  e.err_u = g[0];
+  e.err_p = g[1];
+  e.stats = rec.stats();
+  return e;
+}
+
+TEST(IbReconstruction, LinearFieldsNearTiltedPlane) {
+  // A large box whose face x = 0.47 (tilted by the rotation) is the only part inside the domain.
+  SurfaceMesh box = box_surface(Vec3(-3, -3, -3), Vec3(0.47 - 0.5, 3, 3), 1);
+  rotate(box, rotation(Vec3(0.3, 1.0, 0.5).normalized(), 0.35));
+  translate(box, Vec3(0.5, 0.55, 0.45));
+  const Exactness e = check_linear(box);
+  fmt::print("plane: IB {} (all-fluid host {}, with IB nodes {}, none {}), max probe/h {:.2f}, err u {:.2e} p {:.2e}\n",
+             e.stats.ib_nodes, e.stats.all_fluid, e.stats.with_ib, e.stats.no_stencil, e.stats.max_probe_over_h,
+             e.err_u, e.err_p);
+  EXPECT_GT(e.stats.ib_nodes, 100);
+  EXPECT_EQ(e.stats.no_stencil, 0);
+  EXPECT_LT(e.err_u, 1e-12);
+  EXPECT_LT(e.err_p, 1e-12);
+}
+
+TEST(IbReconstruction, LinearFieldsNearSphere) {
+  const SurfaceMesh sphere = icosphere(7, 0.3, Vec3(0.5, 0.52, 0.47));
+  const Exactness e = check_linear(sphere);
+  fmt::print("sphere: IB {} (all-fluid host {}, with IB nodes {}, none {}, no projection {}), max probe/h {:.2f}, "
+             "err u {:.2e} p {:.2e}\n",
+             e.stats.ib_nodes, e.stats.all_fluid, e.stats.with_ib, e.stats.no_stencil, e.stats.fallback,
+             e.stats.max_probe_over_h, e.err_u, e.err_p);
+  EXPECT_GT(e.stats.ib_nodes, 100);
+  EXPECT_GT(e.stats.fallback, 0);  // edge/vertex closest points are exercised too
+  EXPECT_EQ(e.stats.no_stencil, 0);
+  EXPECT_LT(e.err_u, 1e-12);
+  EXPECT_LT(e.err_p, 1e-12);
+}
+
+verification::CouetteIbRun couette(MPI_Comm comm, int n, int mg) {
+  verification::CouetteIbSetup s;
+  s.n = n;
+  s.multigrid_levels = mg;
+  return verification::couette_ib_run(comm, s);
+}
+
+// The parallel run on all ranks equals the serial run of the same grid on every rank.
+TEST(IbReconstruction, CouetteParallelEqualsSerial) {
+  const verification::CouetteIbRun par = couette(MPI_COMM_WORLD, 25, 1);
+  const verification::CouetteIbRun ser = couette(PETSC_COMM_SELF, 25, 1);
+  fmt::print("couette_ib 25: parallel L2 {:.15e} torque {:.15e} iters {}; serial L2 {:.15e} torque {:.15e} iters {}\n",
+             par.run.error.l2, par.torque, par.run.report.pseudo_iterations, ser.run.error.l2, ser.torque,
+             ser.run.report.pseudo_iterations);
+  EXPECT_EQ(par.stats.ib_nodes, ser.stats.ib_nodes);
+  EXPECT_EQ(par.stats.all_fluid, ser.stats.all_fluid);
+  EXPECT_EQ(par.fluid_nodes, ser.fluid_nodes);
+  EXPECT_NEAR(par.run.error.l2, ser.run.error.l2, 1e-10 * ser.run.error.l2);
+  EXPECT_NEAR(par.run.error.max, ser.run.error.max, 1e-10 * ser.run.error.max);
+  EXPECT_NEAR(par.torque, ser.torque, 1e-10 * std::fabs(ser.torque));
+  EXPECT_NEAR(par.run.report.pseudo_iterations, ser.run.report.pseudo_iterations, 1);
+}
+
+}  // namespace
+}  // namespace hibmpm
