@@ -18,8 +18,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double L = s.half_width, h = 2.0 * L / (s.n - 1), P = 4.0 * h;
-  const GridRecipe recipe = cartesian_grid({s.n, s.n, 4}, Vec3(-L, -L, 0.0), Vec3(L, L, P), {false, false, true});
+  const double L = s.half_width, h = 2.0 * L / (s.n - 1), P = s.nz * h;
+  const GridRecipe recipe = cartesian_grid({s.n, s.n, s.nz}, Vec3(-L, -L, 0.0), Vec3(L, L, P), {false, false, true});
   FluidParams p;
   p.reynolds = s.re;
   p.beta = 1.0;

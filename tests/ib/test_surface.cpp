@@ -74,6 +74,12 @@ TEST(Generators, ClosedOutwardWithTheRightVolume) {
   const double vc = 64 * 0.5 * 0.09 * std::sin(2 * kPi / 64);  // inscribed 64-gon prism
   EXPECT_NEAR(enclosed_volume(c.vertices, c.triangles), vc, 1e-12);
 
+  // thick tube 0.2 .. 0.45, length 1: outer minus inner inscribed 64-gon prism
+  const SurfaceMesh tube = tube_surface(0.2, 0.45, -0.5, 0.5, 64, 3, Vec3(0.1, 0, 0));
+  expect_valid_outward(tube);
+  const double vt = 64 * 0.5 * (0.45 * 0.45 - 0.04) * std::sin(2 * kPi / 64);
+  EXPECT_NEAR(enclosed_volume(tube.vertices, tube.triangles), vt, 1e-12);
+
   const SurfaceMesh t = torus_surface(0.5, 0.2, 48, 24);
   expect_valid_outward(t);
   EXPECT_NEAR(enclosed_volume(t.vertices, t.triangles), 2 * kPi * kPi * 0.5 * 0.04, 0.02 * 2 * kPi * kPi * 0.02);
