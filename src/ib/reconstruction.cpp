@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "util/errors.hpp"
 
@@ -248,6 +249,8 @@ SurfaceTraction surface_traction(const Grid& g, const NodeFlags& flags, const Fl
                                  int body_index, const BodyKinematics& kin, double reynolds, const Vec3& center,
                                  double probe) {
   const std::size_t M = body.triangles.size();
+  if (g.node_count() > std::numeric_limits<int>::max())
+    throw std::invalid_argument("surface_traction: global node indices must fit in an int (MPI_DOUBLE_INT)");
   SurfaceTraction out;
   out.traction.assign(M, Vec3::Zero());
   out.pressure.assign(M, 0.0);
