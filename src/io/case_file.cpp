@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -402,6 +403,36 @@ void print_table(std::string& out, const toml::value& table, const std::string& 
   }
 }
 
+// TOML text must be UTF-8 without control characters other than tab, CR and
+// LF. Checked before toml11 sees it: its literal-string parser reads past the
+// end of the buffer on invalid UTF-8 (found by fuzz/fuzz_case_file).
+void check_toml_text(const std::string& text, const std::string& file) {
+  int line = 1, column = 1;
+  auto fail = [&](const char* what) {
+    throw InputError(fmt::format("{}:{}:{}: {}: a case file is UTF-8 text", file, line, column, what));
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      column = 1;
+      ++i;
+      continue;
+    }
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) fail("control character");
+      ++i;
+    } else {
+      const int len = (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3 : (c & 0xf8) == 0xf0 ? 4 : 0;
+      if (len == 0 || c == 0xc0 || c == 0xc1 || c > 0xf4 || i + len > text.size()) fail("invalid UTF-8 byte");
+      for (int k = 1; k < len; ++k)
+        if ((static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80) fail("invalid UTF-8 sequence");
+      i += std::size_t(len);
+    }
+    ++column;
+  }
+}
+
 }  // namespace
 
 std::string describe_location(const toml::value& v) {
@@ -414,12 +445,13 @@ std::string describe_location(const toml::value& v) {
 CaseFile CaseFile::load(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   CaseFile c;
   c.file_ = file;
-  {
-    std::ifstream probe(file);
-    if (!probe) throw InputError(fmt::format("{}: cannot open the case file", file.string()));
-  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the case file", file.string()));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  check_toml_text(text, file.string());
   try {
-    c.root_ = toml::parse(file.string());
+    std::istringstream stream(text);
+    c.root_ = toml::parse(stream, file.string());
   } catch (const toml::syntax_error& e) {
     throw InputError(fmt::format("{}: malformed TOML:\n{}", file.string(), e.what()));
   } catch (const std::exception& e) {

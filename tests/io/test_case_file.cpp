@@ -132,6 +132,20 @@ TEST(CaseFile, MalformedToml) {
   EXPECT_NE(msg.find("broken.toml: malformed TOML"), std::string::npos) << msg;
 }
 
+// Not UTF-8 text: refused before the TOML parser sees it (toml11 reads past
+// its buffer on invalid UTF-8 in a literal string; found by fuzzing, the
+// input is kept in tests/fuzz/case_file/).
+TEST(CaseFile, NonUtf8AndControlCharactersNameLineAndColumn) {
+  const std::string bad_byte = load_error(write_case("latin1.toml", "[case]\nname = 'caf\xe9'\n"));
+  EXPECT_NE(bad_byte.find("latin1.toml:2:12: invalid UTF-8"), std::string::npos) << bad_byte;
+  const std::string control = load_error(write_case("nul.toml", std::string("[case]\nname = \"a\0b\"\n", 20)));
+  EXPECT_NE(control.find("nul.toml:2:10: control character"), std::string::npos) << control;
+  const std::string fuzzed = load_error(write_case("fuzzed.toml", "'tit h\x93'tit h"));
+  EXPECT_NE(fuzzed.find("fuzzed.toml:1:7: invalid UTF-8"), std::string::npos) << fuzzed;
+  // Valid multi-byte text passes this check (and fails later for other reasons only).
+  EXPECT_EQ(load_error(write_case("utf8.toml", with("\n[output]\ndir = \"r\xc3\xa9sultats\"\n"))), "");
+}
+
 TEST(CaseFile, SetOverridesWithValidation) {
   const auto p = write_case("set.toml", kMinimal);
   const CaseFile f = CaseFile::load(p, {"grid.nodes=[5, 6, 7]", "case.name=other", "solver.cfl=3"});
