@@ -363,18 +363,23 @@ std::array<double, 4> couette_exact(const CouetteSetup& s, const Vec3& x) {
   return {pr, -ut * x[1] / r, ut * x[0] / r, 0.0};
 }
 
-SteadyRun couette_run(MPI_Comm comm, const CouetteSetup& s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const double hr = (s.r2 - s.r1) / (s.nr - 1);
-  const GridRecipe recipe = annulus_grid({s.nr, s.ntheta, 4}, s.r1, s.r2, 0.0, 4 * hr, true);
+FluidParams steady_viscous_params(double re, double tol_residual_abs) {
   FluidParams p;
-  p.reynolds = s.re;
+  p.reynolds = re;
   p.beta = 1.0;
   p.residual_smoothing = true;
   p.cfl = 4.0;
   p.vnn = 1.0;
-  p.tol_residual_abs = s.tol_residual_abs;
+  p.tol_residual_abs = tol_residual_abs;
   p.tol_divergence = 1e-8;
+  return p;
+}
+
+SteadyRun couette_run(MPI_Comm comm, const CouetteSetup& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double hr = (s.r2 - s.r1) / (s.nr - 1);
+  const GridRecipe recipe = annulus_grid({s.nr, s.ntheta, 4}, s.r1, s.r2, 0.0, 4 * hr, true);
+  const FluidParams p = steady_viscous_params(s.re, s.tol_residual_abs);
   BoundaryConditions b = BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::no_slip);
   b[Face::i_lo].kind = BoundaryKind::moving_wall;
   b[Face::i_lo].angular_velocity = Vec3(0, 0, s.omega);

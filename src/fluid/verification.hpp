@@ -78,6 +78,11 @@ double fitted_order(const std::vector<double>& h, const std::vector<double>& e);
 /// through the four nodes nearest to xq; linear if only 2-3 points.
 double interpolate_cubic(const std::vector<double>& x, const std::vector<double>& f, double xq);
 
+/// Parameters of the steady viscous verification runs (Couette on the
+/// annulus and with immersed cylinders): beta = 1, IRS with CFL 4, VNN 1,
+/// ||div v|| < 1e-8, momentum residual below tol_residual_abs.
+FluidParams steady_viscous_params(double re, double tol_residual_abs);
+
 /// Statistics of a steady pseudo-time solve.
 struct SteadyRun {
   StepReport report;

@@ -20,14 +20,7 @@ CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const double L = s.half_width, h = 2.0 * L / (s.n - 1), P = s.nz * h;
   const GridRecipe recipe = cartesian_grid({s.n, s.n, s.nz}, Vec3(-L, -L, 0.0), Vec3(L, L, P), {false, false, true});
-  FluidParams p;
-  p.reynolds = s.re;
-  p.beta = 1.0;
-  p.residual_smoothing = true;
-  p.cfl = 4.0;
-  p.vnn = 1.0;
-  p.tol_residual_abs = s.tol_residual_abs;
-  p.tol_divergence = 1e-8;
+  FluidParams p = steady_viscous_params(s.re, s.tol_residual_abs);
   p.multigrid_levels = s.multigrid_levels;
   const BoundaryConditions b = BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::no_slip);
   FlowCase c = make_flow_case(comm, recipe, p, b);
