@@ -28,7 +28,101 @@ struct Problem {
 
 std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
+// TOML text must be UTF-8 without control characters other than tab, CR and
+// LF. Checked before toml11 sees it: its literal-string parser reads past the
+// end of the buffer on invalid UTF-8 (found by fuzz/fuzz_case_file).
+void check_toml_text(const std::string& text, const std::string& file) {
+  int line = 1, column = 1;
+  auto fail = [&](const char* what) {
+    throw InputError(fmt::format("{}:{}:{}: {}: a case file is UTF-8 text", file, line, column, what));
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      column = 1;
+      ++i;
+      continue;
+    }
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) fail("control character");
+      ++i;
+    } else {
+      const int len = (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3 : (c & 0xf8) == 0xf0 ? 4 : 0;
+      if (len == 0 || c == 0xc0 || c == 0xc1 || c > 0xf4 || i + len > text.size()) fail("invalid UTF-8 byte");
+      for (int k = 1; k < len; ++k)
+        if ((static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80) fail("invalid UTF-8 sequence");
+      i += std::size_t(len);
+    }
+    ++column;
+  }
+}
+
+// Arrays and inline tables nested deeper than this are refused before toml11 sees them: its
+// recursive-descent parser overflows the stack on a few hundred thousand '[' (found by
+// fuzz/fuzz_case_file). No case key needs more than two levels.
+constexpr int kMaxNesting = 32;
+
+void check_toml_nesting(const std::string& text, const std::string& file) {
+  enum class In { code, comment, basic, literal, basic_ml, literal_ml } in = In::code;
+  int depth = 0, line = 1, column = 1;
+  auto triple = [&](std::size_t i, char q) {
+    return i + 2 < text.size() && text[i] == q && text[i + 1] == q && text[i + 2] == q;
+  };
+  // An escape skips the next character (a line-ending backslash still ends the line).
+  auto escaped = [&](std::size_t i) { return text[i] == '\\' && i + 1 < text.size() && text[i + 1] != '\n'; };
+  for (std::size_t i = 0; i < text.size(); ++i, ++column) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      if (in == In::comment || in == In::basic || in == In::literal) in = In::code;  // unterminated: toml11 says
+      continue;
+    }
+    switch (in) {
+      case In::comment:
+        break;
+      case In::basic:
+        if (escaped(i)) ++i, ++column;
+        else if (c == '"') in = In::code;
+        break;
+      case In::literal:
+        if (c == '\'') in = In::code;
+        break;
+      case In::basic_ml:
+        if (escaped(i)) ++i, ++column;
+        else if (triple(i, '"')) in = In::code, i += 2, column += 2;
+        break;
+      case In::literal_ml:
+        if (triple(i, '\'')) in = In::code, i += 2, column += 2;
+        break;
+      case In::code:
+        if (c == '#') {
+          in = In::comment;
+        } else if (c == '"' || c == '\'') {
+          const bool ml = triple(i, c);
+          in = c == '"' ? (ml ? In::basic_ml : In::basic) : (ml ? In::literal_ml : In::literal);
+          if (ml) i += 2, column += 2;
+        } else if (c == '[' || c == '{') {
+          if (++depth > kMaxNesting)
+            throw InputError(fmt::format("{}:{}:{}: arrays or inline tables nested more than {} deep", file, line,
+                                         column, kMaxNesting));
+        } else if ((c == ']' || c == '}') && depth > 0) {
+          --depth;
+        }
+        break;
+    }
+  }
+}
+
+// Both checks above, in order.
+void check_toml_input(const std::string& text, const std::string& file) {
+  check_toml_text(text, file);
+  check_toml_nesting(text, file);
+}
+
 toml::value parse_literal(const std::string& literal, const std::string& source) {
+  check_toml_input(literal, source);
   std::istringstream in("v = " + literal);
   return toml::find(toml::parse(in, source), "v");
 }
@@ -403,36 +497,6 @@ void print_table(std::string& out, const toml::value& table, const std::string& 
   }
 }
 
-// TOML text must be UTF-8 without control characters other than tab, CR and
-// LF. Checked before toml11 sees it: its literal-string parser reads past the
-// end of the buffer on invalid UTF-8 (found by fuzz/fuzz_case_file).
-void check_toml_text(const std::string& text, const std::string& file) {
-  int line = 1, column = 1;
-  auto fail = [&](const char* what) {
-    throw InputError(fmt::format("{}:{}:{}: {}: a case file is UTF-8 text", file, line, column, what));
-  };
-  for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '\n') {
-      ++line;
-      column = 1;
-      ++i;
-      continue;
-    }
-    if (c < 0x80) {
-      if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) fail("control character");
-      ++i;
-    } else {
-      const int len = (c & 0xe0) == 0xc0 ? 2 : (c & 0xf0) == 0xe0 ? 3 : (c & 0xf8) == 0xf0 ? 4 : 0;
-      if (len == 0 || c == 0xc0 || c == 0xc1 || c > 0xf4 || i + len > text.size()) fail("invalid UTF-8 byte");
-      for (int k = 1; k < len; ++k)
-        if ((static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80) fail("invalid UTF-8 sequence");
-      i += std::size_t(len);
-    }
-    ++column;
-  }
-}
-
 }  // namespace
 
 std::string describe_location(const toml::value& v) {
@@ -448,7 +512,7 @@ CaseFile CaseFile::load(const std::filesystem::path& file, const std::vector<std
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the case file", file.string()));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  check_toml_text(text, file.string());
+  check_toml_input(text, file.string());
   try {
     std::istringstream stream(text);
     c.root_ = toml::parse(stream, file.string());

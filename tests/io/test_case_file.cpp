@@ -146,6 +146,34 @@ TEST(CaseFile, NonUtf8AndControlCharactersNameLineAndColumn) {
   EXPECT_EQ(load_error(write_case("utf8.toml", with("\n[output]\ndir = \"r\xc3\xa9sultats\"\n"))), "");
 }
 
+// Deeply nested arrays: refused before toml11's recursive parser overflows the stack (found by
+// fuzzing); brackets inside strings and comments do not count.
+TEST(CaseFile, DeepNestingNamesLineAndColumn) {
+  const std::string deep(200000, '[');
+  const std::string msg = load_error(write_case("deep.toml", "[case]\nname = " + deep + "\n"));
+  EXPECT_NE(msg.find("deep.toml:2:40: arrays or inline tables nested more than 32 deep"), std::string::npos)
+      << msg.substr(0, 200);
+  const std::string set = load_error(write_case("set_deep.toml", kMinimal), {"fluid.viscosity=" + deep});
+  EXPECT_NE(set.find("nested more than 32 deep"), std::string::npos) << set.substr(0, 200);
+  EXPECT_EQ(set.rfind("--set fluid.viscosity=[[[", 0), 0u) << set.substr(0, 200);
+
+  std::string quoted = "# " + deep + "\n" + with("\n[output]\ndir = \"" + std::string(100, '[') + "\\\"\"\n");
+  quoted.replace(quoted.find("name = \"t\""), 10, "name = \"t\"\ndescription = '''\n" + std::string(100, '{') + "'''");
+  EXPECT_EQ(load_error(write_case("quoted.toml", quoted)), "");
+}
+
+// Every input that once crashed the reader is kept under tests/fuzz/ as crash-*: a clean InputError now.
+TEST(CaseFile, FuzzRegressionInputsAreRefusedCleanly) {
+  const fs::path dir = fs::path(HIBMPM_SOURCE_DIR) / "tests/fuzz/case_file";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().rfind("crash-", 0) != 0) continue;  // seeds are valid cases
+    ++n;
+    EXPECT_NE(load_error(e.path()), "") << e.path();
+  }
+  EXPECT_GE(n, 2);
+}
+
 TEST(CaseFile, SetOverridesWithValidation) {
   const auto p = write_case("set.toml", kMinimal);
   const CaseFile f = CaseFile::load(p, {"grid.nodes=[5, 6, 7]", "case.name=other", "solver.cfl=3"});
