@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ib/verification.hpp"
+#include "util/progress.hpp"
 #include "validation.hpp"
 
 namespace hibmpm {
@@ -198,6 +199,73 @@ ValidationResult run_rotating_sphere(const ValidationContext& ctx) {
       s.re, s.half_width, 1.0 / (1.0 - std::pow(0.5 / (s.half_width), 3)) - 1.0, s.band_side, s.relative_drop) + log;
   return r;
 }
+
+ValidationResult run_translating_sphere(const ValidationContext& ctx) {
+  ValidationResult r;
+  const bool full = ctx.mode == ValidationMode::full;
+  vf::TranslatingSphereSetup s;
+  s.points_per_diameter = full ? 16 : 8;
+  // The reference: this code's fixed sphere at the same Re, resolution, IB options and cross-section.
+  vf::SphereFlowSetup f;
+  f.re = s.re;
+  f.points_per_diameter = s.points_per_diameter;
+  f.half_width = s.half_width;
+  f.upstream = s.ahead;
+  f.downstream = s.behind + s.travel;
+  f.multigrid_levels = s.multigrid_levels;
+  f.reconstruction = s.reconstruction;
+  const vf::SphereFlowRun fixed = vf::sphere_flow_run(ctx.comm, f);
+  Progress bar(mpi_rank(ctx.comm) == 0, "step");
+  const vf::TranslatingSphereRun run = vf::translating_sphere_run(ctx.comm, s, [&](int step, int steps) {
+    bar.update(step, step * s.travel / steps, double(step) / steps, "");
+  });
+  bar.finish();
+  const std::string grid = fmt::format("{}x{}x{} band-stretched along the path, h = d/{:.1f}, {} triangles, dt = {:.4f} d/U",
+                                       run.nodes[0], run.nodes[1], run.nodes[2], 1.0 / run.h, run.triangles, run.dt);
+  r.rows.push_back({"cd_rel_err", std::fabs(run.cd_mean / fixed.cd - 1.0), 0.0, full ? 0.05 : 0.08, Sense::at_most,
+                    grid});
+  r.rows.push_back({"force_oscillation", run.force_oscillation, 0.0, full ? 0.05 : 0.08, Sense::at_most, grid});
+  r.rows.push_back({"cd_moving", run.cd_mean, fixed.cd, std::nullopt, Sense::at_most, grid});
+  r.rows.push_back({"cd_fixed", fixed.cd, std::nullopt, std::nullopt, Sense::at_most, sphere_grid(fixed)});
+  r.rows.push_back({"cd_fixed_domain_balance", fixed.cd_momentum, std::nullopt, std::nullopt, Sense::at_most,
+                    sphere_grid(fixed)});
+  r.rows.push_back({"unconverged_steps", double(run.unconverged_steps), 0.0, std::nullopt, Sense::at_most, grid});
+  if (mpi_rank(ctx.comm) == 0) {
+    const auto csv = ctx.dir / "force_history.csv", png = ctx.dir / "force_history.png";
+    std::ofstream out(csv);
+    out << "travel (d),Cd moving,Cd pressure part,Cd fixed sphere\n";
+    for (std::size_t n = 0; n < run.t.size(); ++n)
+      out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g}\n", run.t[n], run.cd[n], run.cd_pressure[n], fixed.cd);
+    out.close();
+    if (run_plot_script("plot_series.py", {csv.string(), png.string(), "travel (d)", "Cd moving", "Cd pressure part",
+                                           "Cd fixed sphere", "--ylim", "0", std::to_string(2.0 * fixed.cd)}))
+      r.plots.push_back("force_history.png");
+  }
+  const double steps = std::max<double>(1.0, double(run.t.size()));
+  r.notes = fmt::format(
+      "Sphere of diameter d started impulsively at U along x through fluid at rest, Re = U d / nu = {}, for {} "
+      "diameters; slip sides at +-{}d, fluid at rest {}d ahead of the end position, outflow {}d behind the start; "
+      "uniform spacing along the whole path. Before every physical step the sphere is placed at its new position "
+      "and the grid reclassified; nodes it uncovers are IB nodes in their first step (NUMERICS §2.9), solid nodes "
+      "carry the body velocity. dt = {:.4f} d/U (body CFL {}), BDF2, FAS multigrid in pseudo time (beta = {}). Drag "
+      "from the probe-method surface tractions (NUMERICS §2.11) after every step; cd_rel_err compares its mean over "
+      "the last 2 diameters with the same tractions on this code's fixed sphere at the same Re, resolution and "
+      "cross-section (steady, inflow {}d upstream); force_oscillation = peak-to-peak Cd over the last 2 diameters / "
+      "mean. Fresh nodes {} (forced IB {}), dead nodes {}; {:.1f} multigrid cycles per step; IB update {:.2f} s per "
+      "step; {:.0f} s in all (fixed sphere {:.0f} s). The probe tractions lose part of the drag at this resolution "
+      "(fixed sphere: whole-domain momentum balance Cd = {:.3f}), which the comparison cancels. Quick: d/h = 8, "
+      "bounds 8%. ",
+      s.re, s.travel, s.half_width, s.ahead, s.behind, run.dt, s.body_cfl, s.beta, f.upstream, run.fresh_nodes,
+      run.fresh_forced, run.dead_nodes, run.pseudo_iterations / steps, run.wall_update / steps, run.wall_seconds,
+      fixed.run.wall_seconds, fixed.cd_momentum);
+  return r;
+}
+
+const bool registered_translating_sphere = register_validation(
+    {"translating_sphere",
+     "Sphere moving at constant speed through fluid at rest at Re = 20: drag after 10 diameters against this "
+     "code's fixed sphere, and the smoothness of the force history.",
+     run_translating_sphere});
 
 const bool registered_sphere_re100 = register_validation(
     {"sphere_re100",

@@ -50,6 +50,7 @@ class FluidSolver {
 
   /// Node kinds; after changing IB/solid flags call flags_changed().
   NodeFlags& flags() { return fine_.flags; }
+  const NodeFlags& flags() const { return fine_.flags; }
   void flags_changed();
 
   /// Immersed boundaries: `hook` sets the owned IB-node values (and the solid nodes) of an

@@ -29,9 +29,9 @@ namespace hibmpm {
 std::string ClassificationStats::summary() const {
   return fmt::format(
       "near {} (sign test {}, ray vote {}, winding {}, on surface {}), far groups {}, blocks {} (outside {}, "
-      "uniform {}, scanned {}), IB nodes {}, solid nodes {}",
+      "uniform {}, scanned {}), IB nodes {}, solid nodes {}, fresh {} (forced IB {}), dead {}",
       near_nodes, sign_test, ray_vote, winding, on_surface, far_components, blocks, blocks_outside, blocks_uniform,
-      blocks_scanned, ib_nodes, solid_nodes);
+      blocks_scanned, ib_nodes, solid_nodes, fresh_nodes, fresh_forced, dead_nodes);
 }
 
 IbClassifier::IbClassifier(const Grid& grid, int block)
@@ -180,6 +180,8 @@ IbClassifier::Result IbClassifier::classify(const std::vector<SurfaceMesh>& bodi
                                             const ClassifyOptions& opt) {
   Result res;
   ClassificationStats& st = res.stats;
+  const bool have_previous = !was_inside_.empty();
+  was_inside_ = inside_;
   std::fill(inside_.begin(), inside_.end(), std::uint8_t(0));
   std::fill(near_id_.begin(), near_id_.end(), -1);
   near_.clear();
@@ -289,6 +291,9 @@ IbClassifier::Result IbClassifier::classify(const std::vector<SurfaceMesh>& bodi
   for_each(own, [&](int i, int j, int k) {
     if (flags(i, j, k) == NodeKind::boundary) return;
     const auto o = grid_.offset(i, j, k);
+    const bool fresh = have_previous && was_inside_[o] && !inside_[o];
+    st.fresh_nodes += fresh;
+    st.dead_nodes += have_previous && !was_inside_[o] && inside_[o];
     if (inside_[o]) {
       flags.set(i, j, k, NodeKind::solid);
       ++st.solid_nodes;
@@ -300,6 +305,14 @@ IbClassifier::Result IbClassifier::classify(const std::vector<SurfaceMesh>& bodi
         const Vec3 e(cx[o + d] - cx[o], cy[o + d] - cy[o], cz[o + d] - cz[o]);
         reach2 = std::max(reach2, e.squaredNorm());
       }
+    if (reach2 < 0 && fresh && opt.fresh_as_ib) {
+      ++st.fresh_forced;
+      // Uncovered this step: within one body displacement (< the longest grid edge) of the surface.
+      for (const std::ptrdiff_t d : nb) {
+        const Vec3 e(cx[o + d] - cx[o], cy[o + d] - cy[o], cz[o + d] - cz[o]);
+        reach2 = std::max(reach2, e.squaredNorm());
+      }
+    }
     if (reach2 < 0) {
       flags.set(i, j, k, NodeKind::fluid);
       return;
@@ -321,7 +334,8 @@ IbClassifier::Result IbClassifier::classify(const std::vector<SurfaceMesh>& bodi
   long long* fields[] = {&st.near_nodes,     &st.sign_test,      &st.ray_vote,         &st.winding,
                          &st.on_surface,     &st.far_components, &st.blocks,           &st.blocks_outside,
                          &st.blocks_uniform, &st.blocks_scanned, &st.paper_rule_wrong, &st.paper_rule_undecided,
-                         &st.ib_nodes,       &st.solid_nodes};
+                         &st.ib_nodes,       &st.solid_nodes,    &st.fresh_nodes,      &st.dead_nodes,
+                         &st.fresh_forced};
   std::vector<long long> sum(std::size(fields));
   for (std::size_t n = 0; n < sum.size(); ++n) sum[n] = *fields[n];
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), int(sum.size()), MPI_LONG_LONG, MPI_SUM, grid_.comm());

@@ -46,6 +46,10 @@ struct ClassificationStats {
   long long paper_rule_wrong = 0;           // near nodes where the literal paper rule disagrees (if checked)
   long long paper_rule_undecided = 0;       // near nodes with no centroid within ds0 (if checked)
   long long ib_nodes = 0, solid_nodes = 0;  // owned nodes, summed over ranks
+  // Against the previous classify() of the same classifier (moving bodies, NUMERICS §2.9):
+  long long fresh_nodes = 0;  // inside before, outside now (uncovered by the body)
+  long long dead_nodes = 0;   // outside before, inside now (covered)
+  long long fresh_forced = 0; // fresh nodes without a solid neighbour, made IB nodes all the same
   std::string summary() const;
 };
 
@@ -56,6 +60,10 @@ struct ClassifyOptions {
   /// Also evaluate the paper's literal rule (any centroid within ds0 in front => outside) at
   /// every near node and count where it disagrees (diagnostic only).
   bool check_paper_rule = false;
+  /// NUMERICS §2.9: a node inside a body at the previous classify() and outside now is an IB
+  /// node (reconstructed, never left with the body's extended values), even where no neighbour
+  /// is solid any more. Needs the body to move less than a grid spacing between the calls.
+  bool fresh_as_ib = true;
 };
 
 class IbClassifier {
@@ -99,6 +107,7 @@ class IbClassifier {
   const Grid& grid_;
   std::vector<Block> blocks_;
   std::vector<std::uint8_t> inside_;
+  std::vector<std::uint8_t> was_inside_;  // inside_ of the previous classify() (empty before the first)
   std::vector<std::int32_t> near_id_;
   std::vector<Near> near_;
   // The bodies merged into one surface (disjoint closed surfaces: parity = inside any body).

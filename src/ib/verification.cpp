@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "ib/classification.hpp"
+#include "ib/immersed_bodies.hpp"
 #include "ib/surface.hpp"
 
 namespace hibmpm::verification {
@@ -14,20 +16,11 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-// Classifies the grid against bodies in place with the given rigid motions, builds their
-// reconstruction and hands it to the flow solver as its immersed-boundary hook.
-std::shared_ptr<IbReconstruction> attach_rigid_bodies(FlowCase& c, const std::vector<SurfaceMesh>& bodies,
-                                                      const std::vector<RigidMotion>& motion, double search_radius,
-                                                      const ReconstructionOptions& options = {}) {
-  IbClassifier classifier(*c.grid);
-  ClassifyOptions opt;
-  opt.search_radius = search_radius;
-  const IbClassifier::Result cls = classifier.classify(bodies, c.solver->flags(), opt);
-  c.solver->flags_changed();
-  auto recon = std::make_shared<IbReconstruction>(*c.grid, c.solver->flags(), bodies, cls.ib_nodes, options);
-  recon->set_kinematics(rigid_fields(motion));
-  c.solver->set_immersed_boundary([recon](FlowState& q) { recon->apply(q); });
-  return recon;
+ImmersedBodiesOptions ib_options(double search_radius, const ReconstructionOptions& r = {}) {
+  ImmersedBodiesOptions o;
+  o.reconstruction = r;
+  o.search_radius = search_radius;
+  return o;
 }
 }  // namespace
 
@@ -46,9 +39,10 @@ CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s) {
   std::vector<SurfaceMesh> bodies;
   bodies.push_back(cylinder_surface(s.r1, -P, 2.0 * P, segments, layers, 1));
   bodies.push_back(tube_surface(s.r2, 1.5 * std::sqrt(2.0) * L, -P, 2.0 * P, segments, layers));
-  std::vector<RigidMotion> motion(2);
+  std::vector<PrescribedMotion> motion(2);
   motion[0].angular_velocity = Vec3(0, 0, s.omega);
-  const auto recon = attach_rigid_bodies(c, bodies, motion, 2.0 * h);
+  ImmersedBodies ib(*c.grid, bodies, motion, ib_options(2.0 * h));
+  ib.update(*c.solver, 0.0);
 
   CouetteSetup ex;
   ex.r1 = s.r1;
@@ -62,7 +56,7 @@ CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s) {
   set_initial(c, exact);  // exact start; the pseudo iterations converge to the discrete solution
   CouetteIbRun out;
   out.h = h;
-  out.stats = recon->stats();
+  out.stats = ib.stats().reconstruction;
   out.wall_setup = seconds_since(t0);
   out.run.report = c.solver->solve_steady(s.max_iterations, 0.0);
 
@@ -102,7 +96,7 @@ CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s) {
     if (std::fabs(triangle_normal(wall.vertices, t)[2]) < 1e-12) side.push_back(t);
   wall.triangles = side;
   const SurfaceTraction tr =
-      surface_traction(g, fl, q, wall, 0, recon->kinematics(), s.re, Vec3::Zero());
+      surface_traction(g, fl, q, wall, 0, ib.reconstruction().kinematics(), s.re, Vec3::Zero());
   const double B = s.omega * s.r1 * s.r1 * s.r2 * s.r2 / (s.r2 * s.r2 - s.r1 * s.r1);
   out.torque = tr.torque[2] / P;
   out.torque_exact = -4.0 * std::numbers::pi * B / s.re;
@@ -225,9 +219,10 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
 
   const int frequency = std::max(4, static_cast<int>(std::ceil(0.6 / (s.edge_over_h * h))));
   std::vector<SurfaceMesh> bodies{icosphere(frequency, a)};
-  std::vector<RigidMotion> motion(1);
+  std::vector<PrescribedMotion> motion(1);
   if (s.rotating) motion[0].angular_velocity = Vec3(0, 0, 1.0 / a);
-  const auto recon = attach_rigid_bodies(c, bodies, motion, 2.0 * h, s.reconstruction);
+  ImmersedBodies ib(*c.grid, bodies, motion, ib_options(2.0 * h, s.reconstruction));
+  ib.update(*c.solver, 0.0);
   const double u_inf = s.rotating ? 0.0 : 1.0;
   set_initial(c, [u_inf](const Vec3&) { return std::array<double, 4>{0.0, u_inf, 0.0, 0.0}; });
 
@@ -235,16 +230,17 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   out.nodes = recipe.layout.n;
   out.h = h;
   out.triangles = static_cast<int>(bodies[0].triangles.size());
-  out.stats = recon->stats();
+  out.stats = ib.stats().reconstruction;
   out.wall_setup = seconds_since(t0);
   out.run.report = c.solver->solve_steady(s.max_cycles, s.relative_drop);
 
   const Grid& g = *c.grid;
   const FlowState& q = c.solver->state();
-  out.traction = surface_traction(g, c.solver->flags(), q, bodies[0], 0, recon->kinematics(), re_solver, Vec3::Zero());
+  out.traction = ib.traction(*c.solver, 0);
   out.cd = out.traction.force[0] / (std::numbers::pi / 8.0);
   out.cd_near_probe =
-      surface_traction(g, c.solver->flags(), q, bodies[0], 0, recon->kinematics(), re_solver, Vec3::Zero(), 0.75)
+      surface_traction(g, c.solver->flags(), q, bodies[0], 0, ib.reconstruction().kinematics(), re_solver,
+                       Vec3::Zero(), 0.75)
           .force[0] /
       (std::numbers::pi / 8.0);
   for (std::size_t m = 0; m < bodies[0].triangles.size(); ++m) {
@@ -283,6 +279,87 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
     }
   }
   out.run.wall_seconds = seconds_since(t0);
+  return out;
+}
+
+TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphereSetup& s,
+                                            const std::function<void(int, int)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double h_req = 1.0 / s.points_per_diameter, h0 = 1.0 / 16.0, a = 0.5;
+  const int multiple = 1 << std::max(0, s.multigrid_levels - 1);
+  const double x_hi = s.travel + s.ahead;
+  std::array<BandAxis, 3> ax{
+      band_axis(-s.behind, x_hi, -0.75, s.travel + 1.0, h_req, s.growth, h0, multiple),
+      band_axis(-s.half_width, s.half_width, -0.75, 0.75, h_req, s.growth, h0, multiple),
+      band_axis(-s.half_width, s.half_width, -0.75, 0.75, h_req, s.growth, h0, multiple)};
+  const GridRecipe recipe =
+      cartesian_grid({ax[0].nodes, ax[1].nodes, ax[2].nodes}, Vec3(-s.behind, -s.half_width, -s.half_width),
+                     Vec3(x_hi, s.half_width, s.half_width), {false, false, false},
+                     {ax[0].stretch, ax[1].stretch, ax[2].stretch});
+  const double h = std::max({ax[0].h, ax[1].h, ax[2].h});
+  FluidParams p = lid_cavity_params(s.re);
+  p.beta = s.beta;
+  p.multigrid_levels = s.multigrid_levels;
+  p.max_pseudo_iterations = s.max_cycles;
+  p.tol_residual_rel = s.tol_residual_rel;
+  p.tol_residual_abs = 0.0;
+  p.tol_divergence = s.tol_divergence;
+  p.tol_update = s.tol_update;
+  BoundaryConditions b = BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::slip);
+  b[Face::i_hi].kind = BoundaryKind::inflow_uniform;  // fluid at rest ahead of the sphere
+  b[Face::i_hi].velocity = Vec3::Zero();
+  b[Face::i_lo].kind = BoundaryKind::outflow;
+  FlowCase c = make_flow_case(comm, recipe, p, b);
+
+  const int frequency = std::max(4, static_cast<int>(std::ceil(0.6 / (s.edge_over_h * h))));
+  std::vector<PrescribedMotion> motion(1);
+  motion[0].velocity = Vec3(1, 0, 0);
+  ImmersedBodies ib(*c.grid, {icosphere(frequency, a)}, motion, ib_options(2.0 * h, s.reconstruction));
+  ib.update(*c.solver, 0.0);
+  set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
+
+  TranslatingSphereRun out;
+  out.nodes = recipe.layout.n;
+  out.h = h;
+  out.dt = s.body_cfl * h;
+  out.triangles = static_cast<int>(ib.surfaces()[0].triangles.size());
+  const int steps = static_cast<int>(std::ceil(s.travel / out.dt - 1e-9));
+  out.dt = s.travel / steps;
+  const double q_ref = std::numbers::pi / 8.0;  // rho U^2 pi d^2 / 8
+  for (int n = 1; n <= steps; ++n) {
+    ib.update(*c.solver, n * out.dt);
+    out.wall_update += ib.stats().seconds;
+    out.fresh_nodes += ib.stats().classification.fresh_nodes;
+    out.fresh_forced += ib.stats().classification.fresh_forced;
+    out.dead_nodes += ib.stats().classification.dead_nodes;
+    const StepReport r = c.solver->step(out.dt);
+    out.pseudo_iterations += r.pseudo_iterations;
+    out.unconverged_steps += !r.converged;
+    out.cycles.push_back(r.pseudo_iterations);
+    out.max_divergence = std::max(out.max_divergence, r.divergence);
+    const SurfaceTraction tr = ib.traction(*c.solver, 0);
+    const SurfaceMesh& m = ib.surfaces()[0];
+    double fp = 0.0;
+    for (std::size_t e = 0; e < m.triangles.size(); ++e)
+      fp -= tr.pressure[e] * triangle_normal(m.vertices, m.triangles[e])[0] * triangle_area(m.vertices, m.triangles[e]);
+    out.t.push_back(c.solver->time());
+    out.cd.push_back(-tr.force[0] / q_ref);
+    out.cd_pressure.push_back(-fp / q_ref);
+    if (progress) progress(n, steps);
+  }
+  // Last two diameters of travel (U = 1: t > travel - 2).
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0.0;
+  int count = 0;
+  for (std::size_t n = 0; n < out.t.size(); ++n) {
+    if (out.t[n] < s.travel - 2.0 - 1e-9) continue;
+    lo = std::min(lo, out.cd[n]);
+    hi = std::max(hi, out.cd[n]);
+    sum += out.cd[n];
+    ++count;
+  }
+  out.cd_mean = count > 0 ? sum / count : 0.0;
+  out.force_oscillation = count > 0 ? (hi - lo) / std::fabs(out.cd_mean) : 0.0;
+  out.wall_seconds = seconds_since(t0);
   return out;
 }
 

@@ -7,6 +7,8 @@
 //  - steady flow past a fixed sphere, and a sphere rotating in fluid at rest
 #include <mpi.h>
 
+#include <functional>
+
 #include "fluid/verification.hpp"
 #include "ib/reconstruction.hpp"
 
@@ -87,6 +89,46 @@ struct SphereFlowRun {
   double wall_setup = 0.0;
 };
 SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s);
+/// A sphere of diameter 1 started impulsively at t = 0 with U = 1 along +x through fluid at
+/// rest, for `travel` diameters; Re = U d / nu. Band-stretched Cartesian grid whose uniform
+/// band covers the whole path; slip sides at +-half_width, fluid at rest ahead (zero-velocity
+/// inflow at x = travel + ahead), outflow behind (x = -behind). The bodies are reclassified
+/// before every physical step (ImmersedBodies), dt = body_cfl h / U; the drag comes from the
+/// surface tractions (probe method) after every step.
+struct TranslatingSphereSetup {
+  double re = 20.0;
+  int points_per_diameter = 12;
+  double travel = 10.0;
+  double behind = 5.0, ahead = 7.5, half_width = 5.0;
+  double body_cfl = 0.5;
+  double growth = 0.15;  // as SphereFlowSetup
+  int multigrid_levels = 3;
+  int max_cycles = 200;  // per physical step
+  double beta = 10.0;
+  double tol_residual_rel = 1e-3;  // per physical step (also tol_divergence below)
+  double tol_divergence = 1e-4;
+  double tol_update = 1e-5;
+  double edge_over_h = 0.7;
+  ReconstructionOptions reconstruction;
+};
+struct TranslatingSphereRun {
+  Int3 nodes{0, 0, 0};
+  double h = 0.0, dt = 0.0;
+  int triangles = 0;
+  std::vector<double> t, cd, cd_pressure;  // after every step (drag along -x)
+  std::vector<int> cycles;                 // multigrid cycles of every step
+  double max_divergence = 0.0;             // ||div v||_inf at the end of a step, max over the steps
+  double cd_mean = 0.0;                    // over the last 2 diameters of travel
+  double force_oscillation = 0.0;          // peak-to-peak Cd over the last 2 diameters / cd_mean
+  int pseudo_iterations = 0;               // summed over the steps
+  int unconverged_steps = 0;
+  long long fresh_nodes = 0, fresh_forced = 0, dead_nodes = 0;  // summed over the steps
+  double wall_update = 0.0;  // classification + reconstruction set-up, summed (s)
+  double wall_seconds = 0.0;
+};
+TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphereSetup& s,
+                                            const std::function<void(int, int)>& progress = {});
+
 /// Band-stretched axis [lo, hi] with the uniform band [band_lo, band_hi], spacing at most h
 /// there, node count 1 + a multiple of `multiple` (multigrid); beta from the growth ratio at h0.
 struct BandAxis {

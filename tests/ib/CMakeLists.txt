@@ -7,3 +7,5 @@ hibmpm_add_test(test_ib_classification SOURCES test_classification.cpp RANKS 1 2
 hibmpm_add_test(test_ib_reconstruction SOURCES test_reconstruction.cpp RANKS 1 2 LABELS ib)
 # Couette flow between immersed cylinders: L2 order >= 1.5 on 33/41/49 nodes across (~30 s).
 hibmpm_add_test(test_ib_couette SOURCES test_couette_ib.cpp LABELS ib slow)
+# Moving bodies: prescribed placement, uncovered nodes start as IB nodes (1 and 2 ranks).
+hibmpm_add_test(test_ib_immersed_bodies SOURCES test_immersed_bodies.cpp RANKS 1 2 LABELS ib)

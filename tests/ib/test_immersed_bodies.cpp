@@ -1,0 +1,77 @@
+// Moving immersed bodies (ImmersedBodies, NUMERICS §2.9): placement of a prescribed rigid motion
+// and nodes uncovered by a moving body starting as IB nodes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grid/generators.hpp"
+#include "ib/immersed_bodies.hpp"
+#include "grid/petsc.hpp"
+
+namespace hibmpm {
+namespace {
+
+TEST(PrescribedMotion, PlacementMatchesItsVelocityField) {
+  PrescribedMotion m;
+  m.center0 = Vec3(0.1, -0.2, 0.3);
+  m.velocity = Vec3(0.5, 0.25, -1.0);
+  m.angular_velocity = Vec3(0.3, -0.6, 2.0);
+  const SurfaceMesh rest = icosphere(4, 0.4, m.center0 + Vec3(0.2, 0.0, 0.0));
+  const double t = 0.7, dt = 1e-6;
+  SurfaceMesh a, b, c;
+  m.place(rest, t - dt, a);
+  m.place(rest, t, b);
+  m.place(rest, t + dt, c);
+  const RigidMotion rm = m.motion(t);
+  EXPECT_NEAR((rm.center - (m.center0 + t * m.velocity)).norm(), 0.0, 1e-15);
+  double err = 0.0;
+  for (std::size_t v = 0; v < rest.vertices.size(); ++v) {
+    const Vec3 fd = (c.vertices[v] - a.vertices[v]) / (2 * dt);
+    err = std::max(err, (fd - rm.velocity_at(b.vertices[v])).norm());
+    // A rigid motion keeps distances to the reference point.
+    EXPECT_NEAR((b.vertices[v] - rm.center).norm(), (rest.vertices[v] - m.center0).norm(), 1e-12);
+  }
+  EXPECT_LT(err, 1e-8);
+  EXPECT_NEAR(m.max_speed(rest), m.velocity.norm() + m.angular_velocity.norm() * 0.6, 1e-3);
+}
+
+// A sphere moved by 0.9 h between two classifications: every node it uncovers is an IB node
+// (reconstructed in its first step), none is left as a plain fluid node.
+TEST(ImmersedBodies, UncoveredNodesStartAsIbNodes) {
+  const int n = 25;
+  const double L = 1.0, h = 2 * L / (n - 1);
+  const GridRecipe r = cartesian_grid({n, n, n}, Vec3(-L, -L, -L), Vec3(L, L, L), {false, false, false});
+  Grid g(PETSC_COMM_WORLD, r.layout, r.map);
+  NodeFlags flags(g);
+  for (bool forced : {true, false}) {
+    IbClassifier cls(g);
+    ClassifyOptions opt;
+    opt.fresh_as_ib = forced;
+    const SurfaceMesh s0 = icosphere(8, 0.37, Vec3(0.013, -0.021, 0.007));
+    cls.classify({s0}, flags, opt);
+    std::vector<char> was_solid(g.local_size(), 0);
+    for_each(g.owned(), [&](int i, int j, int k) { was_solid[g.offset(i, j, k)] = flags(i, j, k) == NodeKind::solid; });
+    SurfaceMesh s1 = s0;
+    translate(s1, Vec3(0.9 * h, 0.3 * h, 0.0));
+    const IbClassifier::Result res = cls.classify({s1}, flags, opt);
+    long long fresh = 0, fresh_fluid = 0;
+    for_each(g.owned(), [&](int i, int j, int k) {
+      if (!was_solid[g.offset(i, j, k)] || flags(i, j, k) == NodeKind::solid) return;
+      ++fresh;
+      fresh_fluid += flags(i, j, k) == NodeKind::fluid;
+    });
+    MPI_Allreduce(MPI_IN_PLACE, &fresh, 1, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &fresh_fluid, 1, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD);
+    EXPECT_EQ(res.stats.fresh_nodes, fresh);
+    EXPECT_GT(fresh, 50);
+    EXPECT_GT(res.stats.dead_nodes, 50);
+    if (forced) {
+      EXPECT_EQ(fresh_fluid, 0);
+    } else {
+      EXPECT_EQ(res.stats.fresh_forced, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hibmpm
