@@ -205,6 +205,11 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
   const bool full = ctx.mode == ValidationMode::full;
   vf::TranslatingSphereSetup s;
   s.points_per_diameter = full ? 16 : 8;
+  if (!full) {  // per-step tolerances of the quick run: ~40 multigrid cycles per step instead of ~150
+    s.tol_divergence = 1e-3;
+    s.tol_update = 1e-4;
+    s.max_cycles = 100;
+  }
   // The reference: this code's fixed sphere at the same Re, resolution, IB options and cross-section.
   vf::SphereFlowSetup f;
   f.re = s.re;
@@ -214,6 +219,7 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
   f.downstream = s.behind + s.travel;
   f.multigrid_levels = s.multigrid_levels;
   f.reconstruction = s.reconstruction;
+  f.volume_flux_correction = s.volume_flux_correction;
   const vf::SphereFlowRun fixed = vf::sphere_flow_run(ctx.comm, f);
   Progress bar(mpi_rank(ctx.comm) == 0, "step");
   const vf::TranslatingSphereRun run = vf::translating_sphere_run(ctx.comm, s, [&](int step, int steps) {

@@ -29,7 +29,13 @@ FluidLevel::FluidLevel(const Grid& grid, const Metrics& metrics, const BoundaryC
     if (f.kind == BoundaryKind::outflow || f.kind == BoundaryKind::convective_outflow) closed_ = false;
 }
 
-void FluidLevel::flags_changed(const BoundaryConditions& bcs) { closure_.build(flags, bcs); }
+void FluidLevel::flags_changed(const BoundaryConditions& bcs) {
+  closure_.build(flags, bcs);
+  int any = 0;
+  for_each(grid_->owned(), [&](int i, int j, int k) { any |= flags(i, j, k) == NodeKind::ib; });
+  MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, grid_->comm());
+  has_ib_ = any != 0;
+}
 
 void FluidLevel::apply_boundaries(const BoundaryConditions& bcs, const PseudoProblem& pb) {
   q.exchange();
@@ -72,6 +78,7 @@ void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool 
       const double* __restrict fc = (*forcing)[c].data();
       for (std::size_t o = 0; o < res[c].size(); ++o) rc[o] += fc[o];
     }
+  if (has_ib_ && prm.ib_volume_flux_correction) correct_ib_volume_flux(*metrics_, flags, prm, q, res);
   if (closed_) remove_mass_imbalance(*metrics_, flags, res);
 }
 

@@ -83,6 +83,7 @@ class FluidLevel {
   const Metrics* metrics_;
   DissipationClosure closure_;
   BoundaryApplier bc_;
+  bool has_ib_ = false;  // some node is an IB node: the §2.10 volume-flux correction applies
   bool closed_ = true;  // no face fixes the pressure: the continuity residual needs the compatibility correction
   FlowState q0_, rhs_, old_;
   Field dtv_;

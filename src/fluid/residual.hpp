@@ -31,4 +31,14 @@ void compute_residual(const Metrics& metrics, const NodeFlags& flags, const Diss
 /// over the fluid nodes, projects R_p onto the compatible range. Collective.
 void remove_mass_imbalance(const Metrics& metrics, const NodeFlags& flags, FlowState& r);
 
+/// NUMERICS §2.10: the IB velocities are interpolated, so the volume flux through the faces
+/// between fluid and IB nodes does not sum to zero. The net outflow Phi over their total area A
+/// is taken off every such face: R_p -= beta (Phi / A) |S_f| at its fluid node. A rigid body
+/// displaces no net volume through a closed surface enclosing it, so the target is zero; without
+/// it the net source changes whenever a moving body changes its IB nodes, and at small physical
+/// steps the pressure answers with a jump of order (source / dt): spurious force oscillations.
+/// Returns Phi before the correction. Collective.
+double correct_ib_volume_flux(const Metrics& metrics, const NodeFlags& flags, const FluidParams& params,
+                              const FlowState& q, FlowState& r);
+
 }  // namespace hibmpm

@@ -32,13 +32,9 @@ double PrescribedMotion::max_speed(const SurfaceMesh& at_rest) const {
   return velocity.norm() + angular_velocity.norm() * r;
 }
 
-ImmersedBodies::ImmersedBodies(const Grid& grid, std::vector<SurfaceMesh> at_rest,
-                               std::vector<PrescribedMotion> motion, const ImmersedBodiesOptions& opt)
-    : grid_(grid),
-      at_rest_(std::move(at_rest)),
-      prescribed_(std::move(motion)),
-      opt_(opt),
-      classifier_(grid) {
+ImmersedBodies::ImmersedBodies(const Grid& grid, std::vector<SurfaceMesh> at_rest, std::vector<PrescribedMotion> motion,
+                               const ImmersedBodiesOptions& opt)
+    : grid_(grid), at_rest_(std::move(at_rest)), prescribed_(std::move(motion)), opt_(opt), classifier_(grid) {
   if (at_rest_.size() != prescribed_.size())
     throw std::invalid_argument("ImmersedBodies: one prescribed motion per body");
   surfaces_.resize(at_rest_.size());

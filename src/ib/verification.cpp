@@ -209,6 +209,7 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   p.tol_residual_abs = 0.0;
   p.tol_divergence = s.tol_divergence;
   p.multigrid_levels = s.multigrid_levels;
+  p.ib_volume_flux_correction = s.volume_flux_correction;
   BoundaryConditions b = BoundaryConditions::all(recipe.layout.periodic, s.rotating ? BoundaryKind::no_slip : BoundaryKind::slip);
   if (!s.rotating) {
     b[Face::i_lo].kind = BoundaryKind::inflow_uniform;
@@ -297,14 +298,17 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
                      Vec3(x_hi, s.half_width, s.half_width), {false, false, false},
                      {ax[0].stretch, ax[1].stretch, ax[2].stretch});
   const double h = std::max({ax[0].h, ax[1].h, ax[2].h});
+  const int steps = static_cast<int>(std::ceil(s.travel / (s.body_cfl * h) - 1e-9));
+  const double dt = s.travel / steps;
   FluidParams p = lid_cavity_params(s.re);
-  p.beta = s.beta;
+  p.beta = s.beta > 0.0 ? s.beta : std::pow(1.5 / dt, 2);
   p.multigrid_levels = s.multigrid_levels;
   p.max_pseudo_iterations = s.max_cycles;
   p.tol_residual_rel = s.tol_residual_rel;
   p.tol_residual_abs = 0.0;
   p.tol_divergence = s.tol_divergence;
   p.tol_update = s.tol_update;
+  p.ib_volume_flux_correction = s.volume_flux_correction;
   BoundaryConditions b = BoundaryConditions::all(recipe.layout.periodic, BoundaryKind::slip);
   b[Face::i_hi].kind = BoundaryKind::inflow_uniform;  // fluid at rest ahead of the sphere
   b[Face::i_hi].velocity = Vec3::Zero();
@@ -321,10 +325,9 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
   TranslatingSphereRun out;
   out.nodes = recipe.layout.n;
   out.h = h;
-  out.dt = s.body_cfl * h;
+  out.dt = dt;
+  out.beta = p.beta;
   out.triangles = static_cast<int>(ib.surfaces()[0].triangles.size());
-  const int steps = static_cast<int>(std::ceil(s.travel / out.dt - 1e-9));
-  out.dt = s.travel / steps;
   const double q_ref = std::numbers::pi / 8.0;  // rho U^2 pi d^2 / 8
   for (int n = 1; n <= steps; ++n) {
     ib.update(*c.solver, n * out.dt);
@@ -337,6 +340,7 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
     out.unconverged_steps += !r.converged;
     out.cycles.push_back(r.pseudo_iterations);
     out.max_divergence = std::max(out.max_divergence, r.divergence);
+    out.outflow_flux.push_back(-x_plane_fluxes(*c.grid, c.solver->state(), 0, s.re)[0] / (std::numbers::pi / 4.0));
     const SurfaceTraction tr = ib.traction(*c.solver, 0);
     const SurfaceMesh& m = ib.surfaces()[0];
     double fp = 0.0;

@@ -66,6 +66,7 @@ struct SphereFlowSetup {
   double tol_divergence = 1e-6;  // ||div v||_inf
   double edge_over_h = 0.7;      // mean triangle edge of the icosphere over h
   ReconstructionOptions reconstruction;
+  bool volume_flux_correction = false;  // FluidParams::ib_volume_flux_correction (NUMERICS §2.10)
 };
 struct SphereFlowRun {
   SteadyRun run;
@@ -104,19 +105,23 @@ struct TranslatingSphereSetup {
   double growth = 0.15;  // as SphereFlowSetup
   int multigrid_levels = 3;
   int max_cycles = 200;  // per physical step
-  double beta = 10.0;
+  double beta = 0.0;  // artificial compressibility; <= 0: (1.5 U / dt)^2, fast pseudo convergence at small dt
   double tol_residual_rel = 1e-3;  // per physical step (also tol_divergence below)
   double tol_divergence = 1e-4;
   double tol_update = 1e-5;
   double edge_over_h = 0.7;
   ReconstructionOptions reconstruction;
+  bool volume_flux_correction = true;  // NUMERICS §2.10; halves the pseudo iterations per step here
 };
 struct TranslatingSphereRun {
   Int3 nodes{0, 0, 0};
-  double h = 0.0, dt = 0.0;
+  double h = 0.0, dt = 0.0, beta = 0.0;
   int triangles = 0;
   std::vector<double> t, cd, cd_pressure;  // after every step (drag along -x)
   std::vector<int> cycles;                 // multigrid cycles of every step
+  /// Volume flux out through the outflow plane over U pi d^2 / 4, every step: the IB's net volume
+  /// source (a rigid body displaces no net volume, so it would be 0 with exact mass conservation).
+  std::vector<double> outflow_flux;
   double max_divergence = 0.0;             // ||div v||_inf at the end of a step, max over the steps
   double cd_mean = 0.0;                    // over the last 2 diameters of travel
   double force_oscillation = 0.0;          // peak-to-peak Cd over the last 2 diameters / cd_mean

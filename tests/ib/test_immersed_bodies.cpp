@@ -4,9 +4,11 @@
 
 #include <cmath>
 
+#include "fluid/residual.hpp"
 #include "grid/generators.hpp"
-#include "ib/immersed_bodies.hpp"
+#include "grid/metrics.hpp"
 #include "grid/petsc.hpp"
+#include "ib/immersed_bodies.hpp"
 
 namespace hibmpm {
 namespace {
@@ -71,6 +73,44 @@ TEST(ImmersedBodies, UncoveredNodesStartAsIbNodes) {
       EXPECT_EQ(res.stats.fresh_forced, 0);
     }
   }
+}
+
+// NUMERICS §2.10: the net volume flux through the fluid/IB faces. For v = x / 3 (div v = 1) on a
+// Cartesian grid the face fluxes are exact, so the flux out of the fluid region equals minus the
+// volume of the dual cells it encloses (the IB and solid nodes'); the correction removes exactly
+// beta times that from the continuity residuals.
+TEST(ImmersedBodies, VolumeFluxCorrectionBalancesTheIbFaces) {
+  const int n = 25;
+  const GridRecipe r = cartesian_grid({n, n, n}, Vec3(-1, -1, -1), Vec3(1, 1, 1), {false, false, false});
+  Grid g(PETSC_COMM_WORLD, r.layout, r.map);
+  Metrics m(g);
+  NodeFlags flags(g);
+  IbClassifier cls(g);
+  cls.classify({icosphere(8, 0.43, Vec3(0.02, -0.03, 0.01))}, flags);
+  FlowState q(g, "q_"), res(g, "r_");
+  for_each(g.owned(), [&](int i, int j, int k) {
+    const Vec3 x = g.x(i, j, k) / 3.0;
+    q.p(i, j, k) = 0.0;
+    q.u(i, j, k) = x[0];
+    q.v(i, j, k) = x[1];
+    q.w(i, j, k) = x[2];
+  });
+  q.exchange();
+  res.fill(0.0);
+  FluidParams prm;
+  prm.beta = 7.0;
+  const double phi = correct_ib_volume_flux(m, flags, prm, q, res);
+  double enclosed = 0.0, sum_rp = 0.0;
+  for_each(g.owned(), [&](int i, int j, int k) {
+    const NodeKind kind = flags(i, j, k);
+    if (kind == NodeKind::ib || kind == NodeKind::solid) enclosed += m.volume(i, j, k);
+    if (kind == NodeKind::fluid) sum_rp += res.p(i, j, k);
+  });
+  MPI_Allreduce(MPI_IN_PLACE, &enclosed, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  MPI_Allreduce(MPI_IN_PLACE, &sum_rp, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  EXPECT_GT(enclosed, 0.3);
+  EXPECT_NEAR(phi, -enclosed, 1e-12);
+  EXPECT_NEAR(sum_rp, -prm.beta * phi, 1e-11);
 }
 
 }  // namespace
