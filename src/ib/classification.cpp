@@ -305,13 +305,11 @@ IbClassifier::Result IbClassifier::classify(const std::vector<SurfaceMesh>& bodi
         const Vec3 e(cx[o + d] - cx[o], cy[o + d] - cy[o], cz[o + d] - cz[o]);
         reach2 = std::max(reach2, e.squaredNorm());
       }
-    if (reach2 < 0 && fresh && opt.fresh_as_ib) {
+    // Uncovered since the last call: a near node when the body moved less than a grid edge (its
+    // closest point is known); a body that jumped farther leaves plain fluid behind.
+    if (reach2 < 0 && fresh && opt.fresh_as_ib && near_id_[o] >= 0) {
       ++st.fresh_forced;
-      // Uncovered this step: within one body displacement (< the longest grid edge) of the surface.
-      for (const std::ptrdiff_t d : nb) {
-        const Vec3 e(cx[o + d] - cx[o], cy[o + d] - cy[o], cz[o + d] - cz[o]);
-        reach2 = std::max(reach2, e.squaredNorm());
-      }
+      reach2 = 0.0;
     }
     if (reach2 < 0) {
       flags.set(i, j, k, NodeKind::fluid);
