@@ -205,6 +205,10 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
   const bool full = ctx.mode == ValidationMode::full;
   vf::TranslatingSphereSetup s;
   s.points_per_diameter = full ? 16 : 8;
+  // As sphere_re100: with the linear profile the drag alternates by 15 % peak-to-peak as the body
+  // crosses the grid on d/h = 8, with the quadratic one by 3 %.
+  s.reconstruction.profile = ReconstructionOptions::Profile::quadratic;
+  s.reconstruction.require_all_fluid = false;
   if (!full) {  // per-step tolerances of the quick run: ~40 multigrid cycles per step instead of ~150
     s.tol_divergence = 1e-3;
     s.tol_update = 1e-4;
@@ -253,7 +257,8 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
       "diameters; slip sides at +-{}d, fluid at rest {}d ahead of the end position, outflow {}d behind the start; "
       "uniform spacing along the whole path. Before every physical step the sphere is placed at its new position "
       "and the grid reclassified; nodes it uncovers are IB nodes in their first step (NUMERICS §2.9), solid nodes "
-      "carry the body velocity. dt = {:.4f} d/U (body CFL {}), BDF2, FAS multigrid in pseudo time (beta = {}). Drag "
+      "carry the body velocity; quadratic IB wall profile as in sphere_re100. dt = {:.4f} d/U (body CFL {}), BDF2, "
+      "FAS multigrid in pseudo time (beta = {:.0f}). Drag "
       "from the probe-method surface tractions (NUMERICS §2.11) after every step; cd_rel_err compares its mean over "
       "the last 2 diameters with the same tractions on this code's fixed sphere at the same Re, resolution and "
       "cross-section (steady, inflow {}d upstream); force_oscillation = peak-to-peak Cd over the last 2 diameters / "
@@ -261,7 +266,7 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
       "step; {:.0f} s in all (fixed sphere {:.0f} s). The probe tractions lose part of the drag at this resolution "
       "(fixed sphere: whole-domain momentum balance Cd = {:.3f}), which the comparison cancels. Quick: d/h = 8, "
       "bounds 8%. ",
-      s.re, s.travel, s.half_width, s.ahead, s.behind, run.dt, s.body_cfl, s.beta, f.upstream, run.fresh_nodes,
+      s.re, s.travel, s.half_width, s.ahead, s.behind, run.dt, s.body_cfl, run.beta, f.upstream, run.fresh_nodes,
       run.fresh_forced, run.dead_nodes, run.pseudo_iterations / steps, run.wall_update / steps, run.wall_seconds,
       fixed.run.wall_seconds, fixed.cd_momentum);
   return r;
