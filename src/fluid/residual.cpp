@@ -145,15 +145,14 @@ double correct_ib_volume_flux(const Metrics& m, const NodeFlags& flags, const Fl
   const std::uint8_t* __restrict kind = flags.data();
   const std::uint8_t ib = std::uint8_t(NodeKind::ib), fluid = std::uint8_t(NodeKind::fluid);
   const double* vel[3] = {q.u.data(), q.v.data(), q.w.data()};
-  // Outflow through the face between nodes a < b (area vector stored at a) seen from `from`.
-  auto face = [&](int l, std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t from, double& area) {
-    double uf = 0.0, s2 = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      const double sc = m.face_area[l][c].data()[a];
-      uf += sc * 0.5 * (vel[c][a] + vel[c][b]);
-      s2 += sc * sc;
-    }
-    area = std::sqrt(s2);
+  // The face between nodes a < b along l has its area vector stored at a.
+  auto area = [&](int l, std::ptrdiff_t a) {
+    const double sx = m.face_area[l][0].data()[a], sy = m.face_area[l][1].data()[a], sz = m.face_area[l][2].data()[a];
+    return std::sqrt(sx * sx + sy * sy + sz * sz);
+  };
+  auto outflow = [&](int l, std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t from) {
+    double uf = 0.0;
+    for (int c = 0; c < 3; ++c) uf += m.face_area[l][c].data()[a] * 0.5 * (vel[c][a] + vel[c][b]);
     return from == a ? uf : -uf;
   };
   // Pass 1 sums; pass 2 corrects. Each fluid/IB face belongs to its (owned) fluid node.
@@ -170,19 +169,14 @@ double correct_ib_volume_flux(const Metrics& m, const NodeFlags& flags, const Fl
   };
   double local[2] = {0.0, 0.0}, sum[2];
   for_each_ib_face([&](std::ptrdiff_t o, int l, std::ptrdiff_t a, std::ptrdiff_t b) {
-    double area;
-    local[0] += face(l, a, b, o, area);
-    local[1] += area;
+    local[0] += outflow(l, a, b, o);
+    local[1] += area(l, a);
   });
   MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, g.comm());
   if (!(sum[1] > 0.0)) return 0.0;
   const double per_area = prm.beta * sum[0] / sum[1];
   double* __restrict rp = r.p.data();
-  for_each_ib_face([&](std::ptrdiff_t o, int l, std::ptrdiff_t a, std::ptrdiff_t b) {
-    double area;
-    face(l, a, b, o, area);
-    rp[o] -= per_area * area;
-  });
+  for_each_ib_face([&](std::ptrdiff_t o, int l, std::ptrdiff_t a, std::ptrdiff_t) { rp[o] -= per_area * area(l, a); });
   return sum[0];
 }
 

@@ -16,6 +16,17 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+// x component of the pressure force -sum p n_x dS over the triangles of a traction result.
+double pressure_force_x(const SurfaceMesh& m, const SurfaceTraction& tr) {
+  double f = 0.0;
+  for (std::size_t e = 0; e < m.triangles.size(); ++e)
+    f -= tr.pressure[e] * triangle_normal(m.vertices, m.triangles[e])[0] * triangle_area(m.vertices, m.triangles[e]);
+  return f;
+}
+// Icosphere frequency whose mean edge is about edge_over_h * h on the unit-diameter sphere.
+int sphere_frequency(double h, double edge_over_h) {
+  return std::max(4, static_cast<int>(std::ceil(0.6 / (edge_over_h * h))));
+}
 ImmersedBodiesOptions ib_options(double search_radius, const ReconstructionOptions& r = {}) {
   ImmersedBodiesOptions o;
   o.reconstruction = r;
@@ -218,7 +229,7 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   }
   FlowCase c = make_flow_case(comm, recipe, p, b);
 
-  const int frequency = std::max(4, static_cast<int>(std::ceil(0.6 / (s.edge_over_h * h))));
+  const int frequency = sphere_frequency(h, s.edge_over_h);
   std::vector<SurfaceMesh> bodies{icosphere(frequency, a)};
   std::vector<PrescribedMotion> motion(1);
   if (s.rotating) motion[0].angular_velocity = Vec3(0, 0, 1.0 / a);
@@ -244,11 +255,7 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
                        Vec3::Zero(), 0.75)
           .force[0] /
       (std::numbers::pi / 8.0);
-  for (std::size_t m = 0; m < bodies[0].triangles.size(); ++m) {
-    const Tri& t = bodies[0].triangles[m];
-    out.cd_pressure -= out.traction.pressure[m] * triangle_normal(bodies[0].vertices, t)[0] *
-                       triangle_area(bodies[0].vertices, t) / (std::numbers::pi / 8.0);
-  }
+  out.cd_pressure = pressure_force_x(bodies[0], out.traction) / (std::numbers::pi / 8.0);
   out.torque = out.traction.torque[2];
   out.torque_exact = -8.0 * std::numbers::pi / re_solver * (1.0 / a) * a * a * a;  // -8 pi mu Omega a^3
   if (!s.rotating) {
@@ -315,7 +322,7 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
   b[Face::i_lo].kind = BoundaryKind::outflow;
   FlowCase c = make_flow_case(comm, recipe, p, b);
 
-  const int frequency = std::max(4, static_cast<int>(std::ceil(0.6 / (s.edge_over_h * h))));
+  const int frequency = sphere_frequency(h, s.edge_over_h);
   std::vector<PrescribedMotion> motion(1);
   motion[0].velocity = Vec3(1, 0, 0);
   ImmersedBodies ib(*c.grid, {icosphere(frequency, a)}, motion, ib_options(2.0 * h, s.reconstruction));
@@ -342,13 +349,9 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
     out.max_divergence = std::max(out.max_divergence, r.divergence);
     out.outflow_flux.push_back(-x_plane_fluxes(*c.grid, c.solver->state(), 0, s.re)[0] / (std::numbers::pi / 4.0));
     const SurfaceTraction tr = ib.traction(*c.solver, 0);
-    const SurfaceMesh& m = ib.surfaces()[0];
-    double fp = 0.0;
-    for (std::size_t e = 0; e < m.triangles.size(); ++e)
-      fp -= tr.pressure[e] * triangle_normal(m.vertices, m.triangles[e])[0] * triangle_area(m.vertices, m.triangles[e]);
     out.t.push_back(c.solver->time());
     out.cd.push_back(-tr.force[0] / q_ref);
-    out.cd_pressure.push_back(-fp / q_ref);
+    out.cd_pressure.push_back(-pressure_force_x(ib.surfaces()[0], tr) / q_ref);
     if (progress) progress(n, steps);
   }
   // Last two diameters of travel (U = 1: t > travel - 2).
