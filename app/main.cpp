@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "bench_probes.hpp"
+#include "coupling/flow_bodies.hpp"
 #include "coupling/simulation.hpp"
 #include "grid/petsc.hpp"
 #include "io/case_config.hpp"
@@ -29,7 +30,18 @@ void print_error(const char* kind, const std::string& what) {
 
 int cmd_check(const std::string& file, const std::vector<std::string>& sets) {
   const CaseFile cf = CaseFile::load(file, sets);
-  build_case_config(cf);
+  const CaseConfig cfg = build_case_config(cf);
+  // Bodies are built and checked as a run would (meshes read, inside the domain, no overlap).
+  if (!cfg.solid_only && !cfg.bodies.empty()) {
+    GridRecipe recipe;
+    try {
+      recipe = make_grid_recipe(cfg.grid);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}{}", cf.where("grid.type"), e.what()));
+    }
+    for (const auto& note : case_bodies(cf, cfg, domain_box(recipe)).notes)
+      if (is_root()) fmt::print(stderr, "hibmpm: note: {}\n", note);
+  }
   if (is_root()) std::cout << cf.resolved();
   return kExitOk;
 }

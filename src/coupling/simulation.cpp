@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "coupling/flow_bodies.hpp"
 #include "coupling/run_output.hpp"
 #include "coupling/setup.hpp"
 #include "coupling/solid_run.hpp"
@@ -123,13 +124,10 @@ class Run {
     if (resume_) cfg_.output.dir = opt.resume_dir;
     else if (!opt.out_dir.empty()) cfg_.output.dir = opt.out_dir;
     if (cfg_.solid_only)
-      throw InputError(fmt::format("--resume {}: solid-only runs write no checkpoint and cannot be resumed; run the "
-                                   "case again",
-                                   opt.resume_dir));
-    if (cfg_.body_count > 0)
-      throw InputError(fmt::format("{}immersed bodies are not available in this version of hibmpm (the flow "
-                                   "solver runs without them); remove the [[body]] tables",
-                                   file_->where("body[0].name")));
+      throw InputError(
+          fmt::format("--resume {}: solid-only runs write no checkpoint and cannot be resumed; run the "
+                      "case again",
+                      opt.resume_dir));
     out_ = cfg_.output.dir;
 
     GridRecipe recipe;
@@ -138,18 +136,13 @@ class Run {
     } catch (const std::invalid_argument& e) {
       throw InputError(fmt::format("{}{}", file_->where("grid.type"), e.what()));
     }
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
-    // The scaling needs the domain size: take it from the corner nodes' bounding box.
-    for (int k : {0, recipe.layout.n[2] - 1})
-      for (int j : {0, recipe.layout.n[1] - 1})
-        for (int i : {0, recipe.layout.n[0] - 1}) {
-          const Vec3 x = recipe.map(i, j, k);
-          lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-        }
-    Vec3 extent = hi - lo;
+    // The scaling needs the domain size and the bodies (checked here, before anything is written).
+    const Aabb domain = domain_box(recipe);
+    CaseBodies bodies = case_bodies(*file_, cfg_, domain);
+    Vec3 extent = domain.hi - domain.lo;
     for (int d = 0; d < 3; ++d)  // a periodic axis spans its whole period, not just the stored nodes
       if (recipe.layout.periodic[d]) extent[d] = std::max(extent[d], recipe.layout.period_shift[d].norm());
-    scale_ = choose_scaling(cfg_, extent);
+    scale_ = choose_scaling(cfg_, extent, bodies.length, bodies.speed);
     try {
       si_grid_ = std::make_unique<Grid>(comm_, recipe.layout, recipe.map);
       GridLayout unit = recipe.layout;
@@ -159,28 +152,39 @@ class Run {
     } catch (const std::invalid_argument& e) {
       throw InputError(fmt::format("{}{}", file_->where("grid.nodes"), e.what()));
     }
+    bodies_ = std::make_unique<FlowBodies>(cfg_, scale_, *grid_, std::move(bodies));
     prepare_output_dir(out_, comm_);
     metrics_ = std::make_unique<Metrics>(*grid_);
     check_cell_volumes();
-    solver_ = std::make_unique<FluidSolver>(*grid_, *metrics_, solver_params(cfg_, scale_),
-                                            solver_boundaries(cfg_, *file_, scale_));
+    FluidParams params = solver_params(cfg_, scale_);
+    params.ib_volume_flux_correction = bodies_->volume_flux_correction();
+    solver_ = std::make_unique<FluidSolver>(*grid_, *metrics_, params, solver_boundaries(cfg_, *file_, scale_));
     probes_ = locate_probes(cfg_, *si_grid_);
     if (root_ && !resume_) write_file_atomic(out_ / kCaseCopyName, file_->resolved());
   }
 
   int execute(bool quiet) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (resume_) restore();
-    else solver_->initialize();
+    // Bodies are placed before the initial boundary values (they set the IB nodes).
+    if (resume_) {
+      restore();
+      bodies_->update(*solver_, solver_->time());
+    } else {
+      bodies_->update(*solver_, solver_->time());
+      solver_->initialize();
+    }
+    bodies_->sample(*solver_);
     // Steady runs count pseudo iterations where unsteady runs count steps.
     std::vector<std::string> columns = {cfg_.time.steady ? "pseudo_iteration" : "step", "pseudo_iterations",
                                         "residual", "divergence"};
     for (const auto& p : probes_)
       for (int c : p.components) columns.push_back(fmt::format("{}.{}", p.name, "puvw"[c]));
+    for (const auto& c : bodies_->columns()) columns.push_back(c);
     series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, solver_->time())
                                                   : CsvSeries(comm_, out_ / "series.csv", columns));
     writer_ = std::make_unique<StructuredWriter>(*si_grid_, out_ / "fields", "fields");
     pvd_ = std::make_unique<TimeSeries>(comm_, out_, "fields");
+    if (bodies_->count() > 0) surface_pvd_ = std::make_unique<TimeSeries>(comm_, out_, "surface");
     if (resume_) replay_pvd();
     si_fields_ = std::make_unique<FlowState>(*si_grid_, "si_");
 
@@ -194,8 +198,11 @@ class Run {
       status = run_unsteady(progress, last);
     }
     progress.finish();
-    if (status != "interrupted" && (cfg_.output.field_every == 0 || solver_->step_count() % cfg_.output.field_every))
-      write_fields(solver_->step_count());
+    // The final state is always written; a steady run numbers its outputs by pseudo iteration.
+    const long long index = cfg_.time.steady ? total_pseudo_ : solver_->step_count();
+    const bool written =
+        cfg_.time.steady ? index == 0 : cfg_.output.field_every > 0 && index % cfg_.output.field_every == 0;
+    if (status != "interrupted" && !written) write_fields(index);
     save_checkpoint();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_summary(status, last, wall);
@@ -238,7 +245,9 @@ class Run {
     const long long total = std::llround(cfg_.time.end / cfg_.time.dt);
     const long long cap = cfg_.time.max_steps > 0 ? std::min(total, cfg_.time.max_steps) : total;
     while (solver_->step_count() < cap) {
+      if (bodies_->moving()) bodies_->update(*solver_, solver_->time() + dt);
       last = solver_->step(dt);
+      bodies_->sample(*solver_);
       total_pseudo_ += last.pseudo_iterations;
       after_step(last);
       progress.update(solver_->step_count(), sim_time(), double(solver_->step_count()) / double(cap),
@@ -254,6 +263,7 @@ class Run {
     double first = -1.0;
     while (total_pseudo_ < budget) {
       last = solver_->solve_steady(std::min(kSteadyChunk, budget - int(total_pseudo_)), 0.0);
+      bodies_->sample(*solver_);
       if (first < 0) first = last.residual0;
       total_pseudo_ += last.pseudo_iterations;
       pseudo_step_ += 1;
@@ -290,6 +300,7 @@ class Run {
         row.push_back(v);
       }
     }
+    bodies_->append_values(row);
     return row;
   }
 
@@ -305,12 +316,17 @@ class Run {
     const auto file = writer_->write(int(step), {{"pressure", si_fields_->p}},
                                      {{"velocity", {si_fields_->u, si_fields_->v, si_fields_->w}}});
     pvd_->add(sim_time(), file);
+    if (surface_pvd_) bodies_->write_surfaces(out_, step, sim_time(), *surface_pvd_);
     outputs_.emplace_back(sim_time(), step);
   }
 
   // After a resume the .pvd is rebuilt from the outputs recorded in the checkpoint.
   void replay_pvd() {
-    for (const auto& [t, n] : outputs_) pvd_->add(t, out_ / "fields" / fmt::format("fields_{:06d}.pvts", n));
+    for (const auto& [t, n] : outputs_) {
+      pvd_->add(t, out_ / "fields" / fmt::format("fields_{:06d}.pvts", n));
+      if (surface_pvd_)
+        for (const auto& name : bodies_->names()) surface_pvd_->add(t, FlowBodies::surface_file(out_, name, n));
+    }
   }
 
   void save_checkpoint() {
@@ -393,6 +409,7 @@ class Run {
     m["divergence"] = last.divergence;
     m["converged"] = last.converged;
     s["final"] = m;
+    if (bodies_->count() > 0) s["immersed_boundary"] = bodies_->summary();
     write_file_atomic(out_ / "summary.json", s.dump() + "\n");
   }
 
@@ -408,7 +425,8 @@ class Run {
   std::vector<Probe> probes_;
   std::unique_ptr<CsvSeries> series_;
   std::unique_ptr<StructuredWriter> writer_;
-  std::unique_ptr<TimeSeries> pvd_;
+  std::unique_ptr<TimeSeries> pvd_, surface_pvd_;
+  std::unique_ptr<FlowBodies> bodies_;
   std::unique_ptr<FlowState> si_fields_;
   std::vector<std::pair<double, long long>> outputs_;  // (time in s, step) of every field output
   long long total_pseudo_ = 0, pseudo_step_ = 0;

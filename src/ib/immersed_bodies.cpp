@@ -1,20 +1,59 @@
 #include "ib/immersed_bodies.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace hibmpm {
 
+namespace {
+// Rotation matrix exp([w]x): Rodrigues' formula.
+Eigen::Matrix3d exp_rotation(const Vec3& w) {
+  const double a = w.norm();
+  return a > 0.0 ? rotation(w, a) : Eigen::Matrix3d::Identity();
+}
+}  // namespace
+
+PrescribedMotion::PanelEnd PrescribedMotion::advance(const PanelEnd& from, double t0, double t1) const {
+  const double h = t1 - t0, m = 0.5 * (t0 + t1);
+  // Gauss-Legendre, 3 points: exact for V of degree 5 over the panel.
+  const double g = 0.5 * h * std::sqrt(0.6);
+  const Vec3 dc = h / 18.0 * (5.0 * velocity_at(m - g) + 8.0 * velocity_at(m) + 5.0 * velocity_at(m + g));
+  // Magnus, 4th order with 2 Gauss points: Omega = h/2 (w1 + w2) + sqrt(3) h^2 / 12 (w2 x w1).
+  const double s = 0.5 * h / std::sqrt(3.0);
+  const Vec3 w1 = angular_velocity_at(m - s), w2 = angular_velocity_at(m + s);
+  const Vec3 omega = 0.5 * h * (w1 + w2) + std::sqrt(3.0) * h * h / 12.0 * w2.cross(w1);
+  return {from.center + dc, exp_rotation(omega) * from.orientation};
+}
+
+const PrescribedMotion::PanelEnd& PrescribedMotion::panel_end(std::size_t k) const {
+  if (cache_.empty()) cache_.push_back({center0, Eigen::Matrix3d::Identity()});
+  while (cache_.size() <= k) {
+    const double t0 = double(cache_.size() - 1) * panel;
+    cache_.push_back(advance(cache_.back(), t0, t0 + panel));
+  }
+  return cache_[k];
+}
+
+Vec3 PrescribedMotion::center(double t) const {
+  if (!velocity_of_t && !angular_velocity_of_t) return center0 + velocity * t;
+  const std::size_t k = std::size_t(std::floor(t / panel + 1e-9));
+  const double tk = double(k) * panel;
+  return t - tk > 0.0 ? advance(panel_end(k), tk, t).center : panel_end(k).center;
+}
+
 Eigen::Matrix3d PrescribedMotion::orientation(double t) const {
-  const double w = angular_velocity.norm();
-  return w > 0.0 ? rotation(angular_velocity, w * t) : Eigen::Matrix3d::Identity();
+  if (!velocity_of_t && !angular_velocity_of_t) return exp_rotation(angular_velocity * t);
+  const std::size_t k = std::size_t(std::floor(t / panel + 1e-9));
+  const double tk = double(k) * panel;
+  return t - tk > 0.0 ? advance(panel_end(k), tk, t).orientation : panel_end(k).orientation;
 }
 
 RigidMotion PrescribedMotion::motion(double t) const {
   RigidMotion m;
   m.center = center(t);
-  m.velocity = velocity;
-  m.angular_velocity = angular_velocity;
+  m.velocity = velocity_at(t);
+  m.angular_velocity = angular_velocity_at(t);
   return m;
 }
 
@@ -26,10 +65,14 @@ void PrescribedMotion::place(const SurfaceMesh& at_rest, double t, SurfaceMesh& 
   for (std::size_t v = 0; v < at_rest.vertices.size(); ++v) out.vertices[v] = c + R * (at_rest.vertices[v] - center0);
 }
 
-double PrescribedMotion::max_speed(const SurfaceMesh& at_rest) const {
+double PrescribedMotion::max_speed(const SurfaceMesh& at_rest, double t_end) const {
   double r = 0.0;
   for (const Vec3& x : at_rest.vertices) r = std::max(r, (x - center0).norm());
-  return velocity.norm() + angular_velocity.norm() * r;
+  double speed = velocity_at(0.0).norm() + angular_velocity_at(0.0).norm() * r;
+  if (velocity_of_t || angular_velocity_of_t)
+    for (double t = panel; t <= t_end + 0.5 * panel; t += panel)
+      speed = std::max(speed, velocity_at(t).norm() + angular_velocity_at(t).norm() * r);
+  return speed;
 }
 
 ImmersedBodies::ImmersedBodies(const Grid& grid, std::vector<SurfaceMesh> at_rest, std::vector<PrescribedMotion> motion,

@@ -5,6 +5,7 @@
 // the surface forces on them (§2.11). The one place where the fluid solver meets the bodies;
 // prescribed motion now, the solid's surface later (the coupling passes new surfaces and
 // velocity fields in through the same update).
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -14,20 +15,43 @@
 
 namespace hibmpm {
 
-/// Prescribed rigid motion with constant translational velocity V and angular velocity omega
-/// about the moving reference point c(t) = c0 + V t; the orientation turns by |omega| t about
-/// omega. A body at rest is the zero motion.
+/// Prescribed rigid motion: the reference point moves as c(t) = c0 + int_0^t V, the body turns
+/// as dR/dt = [omega]x R, R(0) = I, and a surface point has the velocity V + omega x (x - c).
+/// V and omega are constants, or functions of time where `velocity_of_t` / `angular_velocity_of_t`
+/// are set. Constants are placed exactly. Functions are integrated from t = 0 over fixed panels
+/// of length `panel` (3-point Gauss-Legendre for c, 4th-order Magnus for R) whose end values are
+/// cached in order, so the placement at t does not depend on which times were asked before: a
+/// resumed run places its bodies bit for bit as the uninterrupted one.
 struct PrescribedMotion {
+  using Function = std::function<Vec3(double)>;
   Vec3 center0 = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
   Vec3 angular_velocity = Vec3::Zero();
-  Vec3 center(double t) const { return center0 + velocity * t; }
+  Function velocity_of_t, angular_velocity_of_t;
+  double panel = 0.0;  // quadrature panel of the time functions (> 0 when one is set)
+
+  Vec3 velocity_at(double t) const { return velocity_of_t ? velocity_of_t(t) : velocity; }
+  Vec3 angular_velocity_at(double t) const {
+    return angular_velocity_of_t ? angular_velocity_of_t(t) : angular_velocity;
+  }
+  Vec3 center(double t) const;
   Eigen::Matrix3d orientation(double t) const;
   RigidMotion motion(double t) const;
   /// The surface at time t from its placement at t = 0.
   void place(const SurfaceMesh& at_rest, double t, SurfaceMesh& out) const;
-  /// Largest speed of a point of `at_rest` (the body CFL number is speed dt / h).
-  double max_speed(const SurfaceMesh& at_rest) const;
+  /// Largest speed of a point of `at_rest` over [0, t_end] (time functions sampled at the
+  /// panel ends; the body CFL number is speed dt / h).
+  double max_speed(const SurfaceMesh& at_rest, double t_end = 0.0) const;
+
+ private:
+  struct PanelEnd {
+    Vec3 center;
+    Eigen::Matrix3d orientation;
+  };
+  /// c and R at the end of panel k (k = 0: t = 0), extending the cache as needed.
+  const PanelEnd& panel_end(std::size_t k) const;
+  PanelEnd advance(const PanelEnd& from, double t0, double t1) const;
+  mutable std::vector<PanelEnd> cache_;
 };
 
 struct ImmersedBodiesOptions {

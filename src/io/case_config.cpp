@@ -8,6 +8,7 @@
 
 #include "io/case_schema.hpp"
 #include "util/errors.hpp"
+#include "util/expression.hpp"
 
 namespace hibmpm {
 
@@ -78,9 +79,31 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     b.name = f.string(at + ".name");
     b.shape = f.string(at + ".shape");
     b.model = f.string(at + ".model");
+    if (!f.string(at + ".file").empty()) b.file = std::filesystem::absolute(f.base_dir() / f.string(at + ".file"));
     b.triangles = int(f.integer(at + ".triangles"));
     b.radius = f.number(at + ".radius");
+    b.radii = f.vec3(at + ".radii");
+    b.size = f.vec3(at + ".size");
+    b.length = f.number(at + ".length");
+    b.scale = f.number(at + ".scale");
     b.center = f.vec3(at + ".center");
+    b.rotation_deg = f.vec3(at + ".rotation");
+    b.velocity = f.vec3(at + ".velocity");
+    b.angular_velocity = f.vec3(at + ".angular_velocity");
+    b.two_sided = f.boolean(at + ".two_sided");
+    for (auto [key, out] : {std::pair{".velocity_function", &b.velocity_function},
+                            std::pair{".angular_velocity_function", &b.angular_velocity_function}}) {
+      const auto texts = f.strings(at + key);
+      for (int d = 0; d < 3; ++d) {
+        (*out)[d] = texts[d];
+        if (texts[d].empty()) continue;
+        try {
+          Expression::parse(texts[d]);
+        } catch (const ExpressionError& e) {
+          ck.fail(f.where(at + key), fmt::format("'{}{}'[{}] = \"{}\": {}", at, key, d, texts[d], e.what()));
+        }
+      }
+    }
     b.density = f.number(at + ".density");
     b.law = f.string(at + ".material.law");
     b.membrane_model = f.string(at + ".material.membrane_model");
@@ -98,6 +121,26 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     for (std::size_t j = 0; j < i; ++j)
       if (c.bodies[j].name == b.name)
         ck.fail(f.where(at + ".name"), fmt::format("'{}.name' = \"{}\" is already used by body[{}]", at, b.name, j));
+    if (b.shape == "mesh" && b.file.empty())
+      ck.fail(f.where(at + ".shape"),
+              fmt::format("'{}.shape' = \"mesh\" needs '{}.file', the STL or OBJ surface", at, at));
+    if (b.shape == "mesh" && !b.file.empty() && !std::filesystem::exists(b.file))
+      ck.fail(f.where(at + ".file"), fmt::format("surface file '{}' does not exist", b.file.string()));
+    if (b.model == "fixed" && b.moving())
+      ck.fail(f.where(at + ".model"), fmt::format("'{}' is fixed but has a velocity, angular velocity or velocity "
+                                                  "function; use model = \"prescribed\"",
+                                                  at));
+    if (!c.solid_only) {  // what a flow run can do with a body so far
+      if (b.model != "fixed" && b.model != "prescribed")
+        ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": bodies in a flow are \"fixed\" or "
+                                                    "\"prescribed\" so far (the solid coupling is not available yet)",
+                                                    at, b.model));
+      if (b.two_sided)
+        ck.fail(f.where(at + ".two_sided"),
+                fmt::format("'{}.two_sided' = true: the two-sided membrane treatment is not "
+                            "available yet",
+                            at));
+    }
     if (c.solid_only) {  // what the solid-only path can run (the rest comes with the IB coupling)
       if (b.model != "membrane")
         ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": a solid-only run supports \"membrane\" "
@@ -129,6 +172,14 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
 }
 
 }  // namespace
+
+bool BodyConfig::moving() const {
+  const auto any = [](const std::array<std::string, 3>& f) {
+    return std::any_of(f.begin(), f.end(), [](const std::string& e) { return !e.empty(); });
+  };
+  return velocity.norm() > 0.0 || angular_velocity.norm() > 0.0 || any(velocity_function) ||
+         any(angular_velocity_function);
+}
 
 FaceKind face_kind_from_string(const std::string& s) {
   static const std::pair<const char*, FaceKind> table[] = {
@@ -286,6 +337,13 @@ CaseConfig build_case_config(const CaseFile& f) {
   c.time = {f.boolean("time.steady"), f.number("time.dt"), f.number("time.end"), f.integer("time.max_steps")};
   if (!c.time.steady && c.time.dt > c.time.end)
     ck.fail(f.where("time.dt"), fmt::format("'time.dt' ({} s) exceeds 'time.end' ({} s)", c.time.dt, c.time.end));
+  c.ib = {f.string("immersed_boundary.profile"), f.boolean("immersed_boundary.all_fluid_probe"),
+          f.number("immersed_boundary.search_radius"), f.number("immersed_boundary.traction_probe"),
+          f.string("immersed_boundary.volume_flux_correction")};
+  for (std::size_t b = 0; b < c.bodies.size(); ++b)
+    if (c.time.steady && c.bodies[b].moving())
+      ck.fail(f.where(fmt::format("body[{}].model", b)),
+              fmt::format("body[{}] moves but 'time.steady' = true: a moving body needs an unsteady run", b));
 
   read_output(f, c);
 

@@ -64,6 +64,13 @@ struct SolverConfig {
   double rel_tol = 0.0, abs_tol = 0.0, div_tol = 0.0;
 };
 
+struct ImmersedBoundaryConfig {
+  std::string profile = "quadratic";
+  bool all_fluid_probe = false;
+  double search_radius = 2.0, traction_probe = 1.5;  // grid spacings
+  std::string volume_flux_correction = "auto";
+};
+
 struct TimeConfig {
   bool steady = false;
   double dt = 1.0, end = 1.0;
@@ -82,17 +89,24 @@ struct MonitorConfig {
   std::vector<std::string> quantities;
 };
 
-/// One [[body]] as far as the solver uses it so far (the solid-only path: membrane spheres).
+/// One [[body]]: its surface (generated or read), placement, dynamics and material.
 struct BodyConfig {
   std::string name, shape, model;
+  std::filesystem::path file;  // absolute after resolution (`mesh`)
   int triangles = 1000;
-  double radius = 0.5;
+  double radius = 0.5, length = 1.0, scale = 1.0;
+  Vec3 radii = Vec3::Constant(0.5), size = Vec3::Ones();
   Vec3 center = Vec3::Zero();
+  Vec3 rotation_deg = Vec3::Zero();  // about x, then y, then z
+  Vec3 velocity = Vec3::Zero(), angular_velocity = Vec3::Zero();
+  std::array<std::string, 3> velocity_function, angular_velocity_function;  // "" = the constant
+  bool two_sided = false;
   double density = 0.0;
   std::string law, membrane_model;
   double c1 = 0.0, c2 = 0.0, bulk_modulus = 0.0, thickness = 0.0, surface_modulus = 0.0;
   double cell_size = 0.0, flip_ratio = 0.99, cfl = 0.2, damping = 0.0;
   double pressure = 0.0, ramp_time = 0.0;
+  bool moving() const;
 };
 
 struct CaseConfig {
@@ -101,6 +115,7 @@ struct CaseConfig {
   GridConfig grid;
   FluidConfig fluid;
   SolverConfig solver;
+  ImmersedBoundaryConfig ib;
   TimeConfig time;
   std::array<FaceConfig, 6> faces;  // xmin, xmax, ymin, ymax, zmin, zmax
   std::size_t body_count = 0;

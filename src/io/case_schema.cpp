@@ -123,10 +123,11 @@ std::vector<KeySpec> build_keys() {
                            "Length scale of the internal non-dimensionalisation; 0 = the first body's diameter, else "
                            "the smallest domain extent."),
                        0.0));
-  k.push_back(at_least(key("fluid.reference_velocity", T::number, "m/s", "0.0",
-                           "Velocity scale of the internal non-dimensionalisation; 0 = the largest boundary speed, "
-                           "else the viscous speed mu / (rho L)."),
-                       0.0));
+  k.push_back(
+      at_least(key("fluid.reference_velocity", T::number, "m/s", "0.0",
+                   "Velocity scale of the internal non-dimensionalisation; 0 = the largest boundary or body speed, "
+                   "else the viscous speed mu / (rho L)."),
+               0.0));
 
   // [solver]
   k.push_back(one_of(key("solver.pseudo_scheme", T::string, "-", "\"rk4\"",
@@ -205,6 +206,25 @@ std::vector<KeySpec> build_keys() {
                          "Patch inflow profile, `uniform` or `parabolic` across the patch."),
                      {"uniform", "parabolic"}));
   k.push_back(key("boundary.<face>.patch[].pressure", T::number, "Pa", "0.0", "Patch reference pressure."));
+
+  // [immersed_boundary]
+  k.push_back(one_of(key("immersed_boundary.profile", T::string, "-", "\"quadratic\"",
+                         "Velocity profile of the IB reconstruction along the normal (NUMERICS §2.6): `linear` (the "
+                         "paper's rule) or `quadratic` (through two probes; the validated default)."),
+                     {"linear", "quadratic"}));
+  k.push_back(key("immersed_boundary.all_fluid_probe", T::boolean, "-", "false",
+                  "true: move the probe out until its host cell has 8 fluid nodes (the iteration-free rule); false: "
+                  "the first host cell of fluid and IB nodes (probe nearer the wall)."));
+  k.push_back(at_least(key("immersed_boundary.search_radius", T::number, "-", "2.0",
+                           "Near-node search distance ds0 of the paper's Eq. (24), in grid spacings near the body."),
+                       1.0));
+  k.push_back(positive(key("immersed_boundary.traction_probe", T::number, "-", "1.5",
+                           "Distance of the surface-traction probes from the surface, in grid spacings (NUMERICS "
+                           "§2.11).")));
+  k.push_back(one_of(key("immersed_boundary.volume_flux_correction", T::string, "-", "\"auto\"",
+                         "Net volume flux correction through the IB faces (NUMERICS §2.10): `on`, `off`, or `auto` "
+                         "(on when a body moves)."),
+                     {"auto", "on", "off"}));
 
   // [[body]]
   k.push_back(key("body[].name", T::string, "-", std::nullopt, "Body name; prefixes its CSV columns (`sphere.vz`)."));
@@ -355,6 +375,7 @@ std::vector<SectionSpec> build_sections() {
       {"boundary", false, false, "Boundary conditions, one sub-table per face."},
       {"boundary.<face>", false, false, "One face of the grid: `xmin`, `xmax`, `ymin`, `ymax`, `zmin`, `zmax`."},
       {"boundary.<face>.patch[]", false, true, "Part of a face with its own condition."},
+      {"immersed_boundary", false, false, "Numerics of the sharp-interface immersed boundary."},
       {"body[]", false, true, "An immersed body."},
       {"body[].material", false, false, "The body's material."},
       {"body[].mpm", false, false, "Material point method numerics."},

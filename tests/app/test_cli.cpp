@@ -2,15 +2,16 @@
 // and key, nothing written on bad input, output files of a run, resume.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <thread>
@@ -255,4 +256,155 @@ TEST(Cli, SolidOnlyBadInputExits2NamingKey) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("[grid] and [fluid] go together"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+namespace {
+
+// Column `name` of the CSV at `path`, one value per row.
+std::vector<double> csv_column(const fs::path& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string line, cell;
+  std::getline(in, line);
+  std::stringstream head(line);
+  int index = -1;
+  for (int c = 0; std::getline(head, cell, ','); ++c)
+    if (cell == name) index = c;
+  std::vector<double> values;
+  if (index < 0) return values;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    for (int c = 0; std::getline(row, cell, ','); ++c)
+      if (c == index) values.push_back(std::stod(cell));
+  }
+  return values;
+}
+
+std::string slurp(const fs::path& p) {
+  std::stringstream s;
+  s << std::ifstream(p).rdbuf();
+  return s.str();
+}
+
+// VTK's own reader on an output file (tests/io/read_vtk.py); 0 when it matches `expect`.
+int read_back(const fs::path& data, const std::string& expect) {
+  const fs::path json = data.string() + ".expect.json";
+  std::ofstream(json) << expect;
+  const std::string cmd = "/usr/bin/python3 " + (fs::path(HIBMPM_SOURCE_DIR) / "tests/io/read_vtk.py").string() + " " +
+                          data.string() + " " + json.string();
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A 320-triangle sphere surface with every array the run writes, all finite.
+const char* const kSurfaceArrays = R"({"points": 162, "cells": 320,
+    "point_data": {"velocity": {"components": 3}},
+    "cell_data": {"pressure": {"components": 1}, "traction": {"components": 3}, "shear": {"components": 3}}})";
+
+const std::string kCoarseSphere =
+    "--set grid.nodes=[33,25,25] --set grid.stretch_strength=[8.0,8.0,8.0] --set body[0].triangles=320";
+
+}  // namespace
+
+// The shipped fixed-sphere case, coarse and short: the body's force and torque in series.csv,
+// its surface at the first and the final output, the converged field written at the end, all
+// readable by VTK.
+TEST(Cli, FixedSphereRunWritesForcesSurfacesAndTheFinalField) {
+  const fs::path dir = scratch() / "sphere_flow";
+  fs::remove_all(dir);
+  const Result r = run("run " + shipped("sphere_flow.toml").string() + " --quiet --out " + dir.string() + " " +
+                       kCoarseSphere + " --set solver.max_pseudo_iterations=100");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f :
+       {"surface.pvd", "surfaces/sphere_000000.vtp", "surfaces/sphere_000100.vtp", "fields/fields_000100.pvts"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto fx = csv_column(dir / "series.csv", "sphere.fx"), fy = csv_column(dir / "series.csv", "sphere.fy");
+  ASSERT_EQ(fx.size(), 2u);
+  EXPECT_GT(fx.back(), 0.0);                          // drag along the stream
+  EXPECT_LT(std::fabs(fy.back()), 1e-6 * fx.back());  // symmetric flow: no side force
+  EXPECT_EQ(csv_column(dir / "series.csv", "sphere.tz").size(), 2u);
+  const std::string summary = slurp(dir / "summary.json");
+  EXPECT_NE(summary.find("\"immersed_boundary\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"force_N\""), std::string::npos) << summary;
+  EXPECT_EQ(read_back(dir / "surfaces/sphere_000100.vtp", kSurfaceArrays), 0);
+  EXPECT_EQ(read_back(dir / "fields/fields_000100.pvts",
+                      R"({"points": 20625, "cells": 18432, "dimensions": [33, 25, 25],
+                          "point_data": {"pressure": {"components": 1}, "velocity": {"components": 3}}})"),
+            0);
+}
+
+// A sphere on a time-function motion: its reference point in series.csv follows
+// x(t) = X sin(omega t) (the integral of the prescribed velocity), its surfaces move, and a run
+// stopped and resumed ends bit-identical to the uninterrupted one.
+TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
+  const fs::path full = scratch() / "oscillating_full", part = scratch() / "oscillating_part";
+  fs::remove_all(full);
+  fs::remove_all(part);
+  const std::string c = shipped("oscillating_sphere.toml").string();
+  const std::string opts = " --quiet " + kCoarseSphere +
+                           " --set grid.nodes=[25,21,21] --set grid.stretch_strength=[4.0,4.0,4.0]"
+                           " --set output.field_every=3 --set output.checkpoint_every=3"
+                           " --set solver.max_pseudo_iterations=40";
+  Result r = run("run " + c + " --out " + full.string() + opts + " --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto t = csv_column(full / "series.csv", "time"), x = csv_column(full / "series.csv", "sphere.x");
+  const auto vx = csv_column(full / "series.csv", "sphere.vx");
+  ASSERT_EQ(x.size(), 6u);
+  const double w = 2.0 * std::acos(-1.0);
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    EXPECT_NEAR(x[n], 0.002 * std::sin(w * t[n]), 1e-12) << n;
+    EXPECT_NEAR(vx[n], 0.002 * w * std::cos(w * t[n]), 1e-15) << n;
+  }
+  EXPECT_TRUE(fs::exists(full / "surfaces/sphere_000006.vtp"));
+  EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
+
+  r = run("run " + c + " --out " + part.string() + opts + " --set time.max_steps=3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("run --resume " + part.string() + " --quiet --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto a = hibmpm::read_checkpoint(full / "checkpoint.bin");
+  const auto b = hibmpm::read_checkpoint(part / "checkpoint.bin");
+  EXPECT_EQ(a.step, b.step);
+  for (const char* name : {"q.p", "q.u", "q.v", "q.w", "qnm1.u"})
+    EXPECT_EQ(a.array(name, full), b.array(name, part)) << name;
+  EXPECT_EQ(csv_column(part / "series.csv", "sphere.fx"), csv_column(full / "series.csv", "sphere.fx"));
+}
+
+// Every body problem a case can have: exit 2 naming the key (and the file where there is one),
+// and no output folder.
+TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
+  const fs::path out = scratch() / "bad_body";
+  const fs::path open_stl = scratch() / "open.stl", two = scratch() / "two_spheres.toml";
+  std::ofstream(open_stl) << "solid open\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.001 0 0\n"
+                             "vertex 0 0.001 0\nendloop\nendfacet\nendsolid open\n";
+  {
+    std::string s = slurp(shipped("sphere_flow.toml"));
+    s += "\n[[body]]\nname = \"second\"\nshape = \"sphere\"\nradius = 0.005\ncenter = [0.008, 0.0, 0.0]\n";
+    std::ofstream(two) << s;
+  }
+  const std::string sphere = shipped("sphere_flow.toml").string(), moving = shipped("oscillating_sphere.toml").string();
+  const std::string torus = shipped("torus_flow.toml").string();
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {sphere + " --set body[0].model=\"rigid\"", "body[0].model"},
+      {sphere + " --set body[0].two_sided=true", "body[0].two_sided"},
+      {sphere + " --set body[0].velocity=[0.01,0.0,0.0]", "use model = \"prescribed\""},
+      {sphere + " --set body[0].model=\"prescribed\" --set body[0].velocity=[0.01,0.0,0.0]", "time.steady"},
+      {sphere + " --set body[0].center=[0.148,0.0,0.0]", "not inside the domain"},
+      {moving + " --set 'body[0].velocity_function=[\"sin(2*pi*x)\",\"\",\"\"]'", "unknown name 'x'"},
+      {moving + " --set 'body[0].velocity_function=[\"0.05\",\"\",\"\"]'", "at t = "},
+      {torus + " --set body[0].file=\"meshes/missing.stl\"", "does not exist"},
+      {torus + " --set body[0].file=\"" + open_stl.string() + "\"", "not closed"},
+      {two.string(), "bodies overlap"},
+  };
+  for (const auto& c : cases) {
+    fs::remove_all(out);
+    for (const char* cmd : {"check ", "run --out "}) {
+      const std::string args = std::string(cmd) + (cmd[0] == 'r' ? out.string() + " " : "") + c.args;
+      const Result r = run(args);
+      EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+      EXPECT_NE(r.output.find(c.expect), std::string::npos) << args << "\n" << r.output;
+    }
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
 }

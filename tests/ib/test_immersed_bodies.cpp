@@ -37,6 +37,45 @@ TEST(PrescribedMotion, PlacementMatchesItsVelocityField) {
   EXPECT_NEAR(m.max_speed(rest), m.velocity.norm() + m.angular_velocity.norm() * 0.6, 1e-3);
 }
 
+// Time-function motion: V(t) = (sin t, 0, 0) gives c(t) = c0 + (1 - cos t) e_x; omega(t) =
+// (0, 0, t) turns by t^2 / 2 about z. Both integrated over panels of 0.05 from t = 0.
+TEST(PrescribedMotion, TimeFunctionsIntegrateToTheExactPlacement) {
+  PrescribedMotion m;
+  m.center0 = Vec3(0.1, 0.2, 0.3);
+  m.velocity_of_t = [](double t) { return Vec3(std::sin(t), 0.0, 0.0); };
+  m.angular_velocity_of_t = [](double t) { return Vec3(0.0, 0.0, t); };
+  m.panel = 0.05;
+  for (double t : {0.0, 0.05, 0.37, 1.0, 2.71}) {
+    EXPECT_NEAR((m.center(t) - (m.center0 + Vec3(1.0 - std::cos(t), 0.0, 0.0))).norm(), 0.0, 1e-12) << t;
+    EXPECT_NEAR((m.orientation(t) - rotation(Vec3::UnitZ(), 0.5 * t * t)).norm(), 0.0, 1e-12) << t;
+    const RigidMotion rm = m.motion(t);
+    EXPECT_EQ(rm.velocity, Vec3(std::sin(t), 0.0, 0.0));
+    EXPECT_EQ(rm.angular_velocity, Vec3(0.0, 0.0, t));
+  }
+}
+
+// A turning axis, omega(t) = (cos t, sin t, 0.5): the orientation converges at fourth order in
+// the panel (Magnus), and the placement at t does not depend on what was asked before.
+TEST(PrescribedMotion, TurningAxisConvergesAtFourthOrderAndIgnoresHistory) {
+  auto motion = [](double panel) {
+    PrescribedMotion m;
+    m.angular_velocity_of_t = [](double t) { return Vec3(std::cos(t), std::sin(t), 0.5); };
+    m.panel = panel;
+    return m;
+  };
+  const double T = 2.0;
+  const Eigen::Matrix3d ref = motion(1e-3).orientation(T);
+  const double e1 = (motion(0.2).orientation(T) - ref).norm(), e2 = (motion(0.1).orientation(T) - ref).norm();
+  EXPECT_GT(std::log2(e1 / e2), 3.7) << e1 << " " << e2;
+  EXPECT_LT(e2, 1e-5);
+
+  const PrescribedMotion a = motion(0.1), b = motion(0.1);
+  for (double t : {0.3, 0.9, 1.7}) (void)a.orientation(t);  // a's cache grown in steps, b's at once
+  EXPECT_EQ(a.orientation(1.73), b.orientation(1.73));
+  EXPECT_EQ(a.center(1.73), b.center(1.73));
+  EXPECT_NEAR((a.orientation(T) * a.orientation(T).transpose() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-13);
+}
+
 // A sphere moved by 0.9 h between two classifications: every node it uncovers is an IB node
 // (reconstructed in its first step), none is left as a plain fluid node.
 TEST(ImmersedBodies, UncoveredNodesStartAsIbNodes) {

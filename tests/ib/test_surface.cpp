@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <string>
@@ -285,6 +286,30 @@ TEST(MeshChecks, OverlappingBodies) {
                                  named(box_surface(Vec3(1, 0, 0), Vec3(2, 1, 1), 1), "c2")};
   msg = input_error([&] { check_no_overlap(c); });
   EXPECT_NE(msg.find("bodies overlap"), std::string::npos) << msg;
+}
+
+// The shipped case cases/torus_flow.toml reads cases/meshes/torus.stl: the torus of
+// torus_surface(10, 3, 48, 16) in mm, written by write_stl_binary. This test is where it comes
+// from (HIBMPM_WRITE_SHIPPED_MESHES=1 rewrites it) and checks the shipped file still is that
+// surface: same triangles, vertices within float rounding, closed and outward.
+TEST(Surface, ShippedTorusMatchesItsGenerator) {
+  const std::filesystem::path file = std::filesystem::path(HIBMPM_SOURCE_DIR) / "cases" / "meshes" / "torus.stl";
+  const SurfaceMesh torus = torus_surface(10.0, 3.0, 48, 16);
+  if (std::getenv("HIBMPM_WRITE_SHIPPED_MESHES")) write_stl_binary(file, torus);
+  NamedSurface s = read_stl(file);
+  ASSERT_EQ(s.mesh.triangles.size(), torus.triangles.size());
+  ASSERT_EQ(s.mesh.vertices.size(), torus.vertices.size());
+  double err = 0.0;
+  for (std::size_t t = 0; t < torus.triangles.size(); ++t)
+    for (int v = 0; v < 3; ++v)
+      err = std::max(err, (s.mesh.vertices[s.mesh.triangles[t][v]] - torus.vertices[torus.triangles[t][v]]).norm());
+  EXPECT_LT(err, 1e-5);  // float coordinates of values up to 13
+  EXPECT_EQ(validate_surface(s), "");
+  // 2 pi^2 R r^2 for the analytic torus; the inscribed polyhedron has the 16-gon's section and
+  // the 48-gon's centre line: a factor n sin(2 pi / n) / (2 pi) from each.
+  const auto polygon = [](int n) { return n * std::sin(2.0 * kPi / n) / (2.0 * kPi); };
+  const double volume = 2.0 * kPi * kPi * 10.0 * 9.0 * polygon(16) * polygon(48);
+  EXPECT_NEAR(enclosed_volume(s.mesh.vertices, s.mesh.triangles) / volume, 1.0, 1e-4);
 }
 
 }  // namespace

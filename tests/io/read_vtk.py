@@ -16,7 +16,8 @@ dataset expectation:
    "point_data": {name: array}, "cell_data": {name: array}}
 where array is {"components": c, "linear": [[a0, ax, ay, az] per component]}
 (values a0 + ax*x + ay*y + az*z at each point, or at each cell's centroid) or
-{"components": c, "values": [...]} (flat; "nan", "inf", "-inf" as strings).
+{"components": c, "values": [...]} (flat; "nan", "inf", "-inf" as strings), or
+{"components": c} alone (every value finite).
 Exits 0 when everything matches, 1 with the list of mismatches otherwise.
 """
 import json
@@ -91,6 +92,11 @@ def check_arrays(path, kind, arrays, expected, count, location):
             fail(f"{path}: {kind} '{name}' is of VTK type {array.GetDataType()}, expected Float64")
         if array.GetNumberOfTuples() != count:
             fail(f"{path}: {kind} '{name}' has {array.GetNumberOfTuples()} tuples, expected {count}")
+            continue
+        if "linear" not in spec and "values" not in spec:
+            bad = [t for t in range(count) if not all(math.isfinite(v) for v in array.GetTuple(t))]
+            if bad:
+                fail(f"{path}: {kind} '{name}' tuple {bad[0]} is not finite: {array.GetTuple(bad[0])}")
             continue
         for t in range(count):
             actual = array.GetTuple(t)

@@ -1,0 +1,230 @@
+#include "coupling/flow_bodies.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "ib/mesh_checks.hpp"
+#include "util/errors.hpp"
+#include "util/expression.hpp"
+
+namespace hibmpm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Prescribed motion of body b in units of length L and velocity U (time L/U); L = U = 1 gives
+// SI. Time functions are case expressions of t in seconds.
+PrescribedMotion prescribed_motion(const BodyConfig& b, double L, double U, double panel) {
+  const double T = L / U;
+  PrescribedMotion m;
+  m.center0 = b.center / L;
+  m.velocity = b.velocity / U;
+  m.angular_velocity = b.angular_velocity * T;
+  m.panel = panel;
+  auto function = [T](const std::array<std::string, 3>& texts, const Vec3& constant,
+                      double to_units) -> PrescribedMotion::Function {
+    if (std::all_of(texts.begin(), texts.end(), [](const std::string& s) { return s.empty(); })) return {};
+    std::array<std::optional<Expression>, 3> e;
+    for (int d = 0; d < 3; ++d)
+      if (!texts[d].empty()) e[d] = Expression::parse(texts[d]);
+    return [e, constant, to_units, T](double t) {
+      Vec3 v;
+      for (int d = 0; d < 3; ++d) v[d] = e[d] ? (*e[d])(t * T) * to_units : constant[d] * to_units;
+      return v;
+    };
+  };
+  m.velocity_of_t = function(b.velocity_function, b.velocity, 1.0 / U);
+  m.angular_velocity_of_t = function(b.angular_velocity_function, b.angular_velocity, T);
+  return m;
+}
+
+// Longest grid edge among the nodes in `box` (the spacing the IB search and probes scale with).
+double spacing_near(const Grid& g, const Aabb& box) {
+  double h = 0.0;
+  const Box& own = g.owned();
+  const Box& gh = g.ghosted();
+  for_each(own, [&](int i, int j, int k) {
+    const Vec3 x = g.x(i, j, k);
+    if ((x.array() < box.lo.array()).any() || (x.array() > box.hi.array()).any()) return;
+    for (int d = 0; d < 3; ++d) {
+      Int3 n{i, j, k};
+      ++n[d];
+      if (n[d] < g.n()[d] && gh.contains(n[0], n[1], n[2])) h = std::max(h, (g.x(n[0], n[1], n[2]) - x).norm());
+    }
+  });
+  MPI_Allreduce(MPI_IN_PLACE, &h, 1, MPI_DOUBLE, MPI_MAX, g.comm());
+  return h;
+}
+
+}  // namespace
+
+CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domain) {
+  CaseBodies out;
+  out.surfaces = flow_body_surfaces(f, c, domain, &out.notes);
+  if (out.surfaces.empty()) return out;
+  // Diameter of the sphere about the bounding-box centre through the farthest vertex: exactly
+  // the diameter of a generated sphere.
+  const Aabb first = bounding_box(out.surfaces[0].mesh.vertices);
+  const Vec3 mid = 0.5 * (first.lo + first.hi);
+  for (const Vec3& x : out.surfaces[0].mesh.vertices) out.length = std::max(out.length, 2.0 * (x - mid).norm());
+  const double end = c.time.steady ? 0.0 : c.time.end;
+  const long long steps = c.time.steady ? 0 : std::llround(c.time.end / c.time.dt);
+  for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    if (!c.bodies[b].moving()) continue;
+    const PrescribedMotion m = prescribed_motion(c.bodies[b], 1.0, 1.0, 0.25 * c.time.dt);
+    out.speed = std::max(out.speed, m.max_speed(out.surfaces[b].mesh, end));
+    // The body must stay inside the domain over the run (checked at up to 2000 times).
+    const long long samples = std::clamp(steps, 1LL, 2000LL);
+    SurfaceMesh placed;
+    for (long long s = 1; s <= samples; ++s) {
+      const double t = end * double(s) / double(samples);
+      m.place(out.surfaces[b].mesh, t, placed);
+      try {
+        check_inside_domain(placed, out.surfaces[b].source, domain);
+      } catch (const InputError& e) {
+        throw InputError(
+            fmt::format("{}at t = {:.6g} s of the prescribed motion: {}; enlarge the domain, change "
+                        "the motion or shorten time.end",
+                        f.where(fmt::format("body[{}].velocity", b)), t, e.what()));
+      }
+    }
+  }
+  return out;
+}
+
+FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, CaseBodies bodies)
+    : scale_(s), notes_(std::move(bodies.notes)), root_(mpi_rank(grid.comm()) == 0) {
+  if (bodies.surfaces.empty()) return;
+  std::vector<SurfaceMesh> at_rest;
+  std::vector<PrescribedMotion> motion;
+  Aabb near;
+  for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    names_.push_back(c.bodies[b].name);
+    shapes_.push_back(c.bodies[b].shape);
+    SurfaceMesh m = bodies.surfaces[b].mesh;
+    for (Vec3& x : m.vertices) x /= s.length;
+    const Aabb box = bounding_box(m.vertices);
+    near.add(box.lo), near.add(box.hi);
+    at_rest.push_back(std::move(m));
+    motion.push_back(prescribed_motion(c.bodies[b], s.length, s.velocity, 0.25 * c.time.dt / s.time()));
+    moving_ = moving_ || c.bodies[b].moving();
+  }
+  const Aabb box = near.grown(0.1 * (near.hi - near.lo).maxCoeff());
+  const double h = spacing_near(grid, box);
+  ImmersedBodiesOptions opt;
+  opt.reconstruction.profile =
+      c.ib.profile == "linear" ? ReconstructionOptions::Profile::linear : ReconstructionOptions::Profile::quadratic;
+  opt.reconstruction.require_all_fluid = c.ib.all_fluid_probe;
+  opt.search_radius = c.ib.search_radius * h;
+  opt.traction_probe = c.ib.traction_probe;
+  flux_correction_ = c.ib.volume_flux_correction == "on" || (c.ib.volume_flux_correction == "auto" && moving_);
+  bodies_ = std::make_unique<ImmersedBodies>(grid, std::move(at_rest), std::move(motion), opt);
+}
+
+void FlowBodies::update(FluidSolver& solver, double t) {
+  if (!bodies_) return;
+  bodies_->update(solver, t);
+  const BodyUpdateStats& st = bodies_->stats();
+  update_seconds_ += st.seconds;
+  ++updates_;
+  fresh_nodes_ += st.classification.fresh_nodes;
+  fresh_forced_ += st.classification.fresh_forced;
+}
+
+void FlowBodies::sample(const FluidSolver& solver) {
+  traction_.clear();
+  for (int b = 0; b < count(); ++b) traction_.push_back(bodies_->traction(solver, b));
+}
+
+std::vector<std::string> FlowBodies::columns() const {
+  std::vector<std::string> c;
+  for (const auto& n : names_)
+    for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tx", "ty", "tz"})
+      c.push_back(fmt::format("{}.{}", n, q));
+  return c;
+}
+
+void FlowBodies::append_values(std::vector<double>& row) const {
+  const double force = scale_.pressure() * scale_.length * scale_.length, torque = force * scale_.length;
+  for (int b = 0; b < count(); ++b) {
+    const RigidMotion& m = bodies_->motions()[b];
+    const SurfaceTraction* tr = b < int(traction_.size()) ? &traction_[b] : nullptr;
+    for (int d = 0; d < 3; ++d) row.push_back(m.center[d] * scale_.length);
+    for (int d = 0; d < 3; ++d) row.push_back(m.velocity[d] * scale_.velocity);
+    for (int d = 0; d < 3; ++d) row.push_back(tr ? tr->force[d] * force : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(tr ? tr->torque[d] * torque : 0.0);
+  }
+}
+
+fs::path FlowBodies::surface_file(const fs::path& out, const std::string& name, long long step) {
+  return out / "surfaces" / fmt::format("{}_{:06d}.vtp", name, step);
+}
+
+void FlowBodies::write_surfaces(const fs::path& out, long long step, double time_s, TimeSeries& series) const {
+  for (int b = 0; b < count(); ++b) {
+    const fs::path file = surface_file(out, names_[b], step);
+    if (root_) {
+      const SurfaceMesh& m = bodies_->surfaces()[b];
+      const RigidMotion& mo = bodies_->motions()[b];
+      const std::size_t nt = m.triangles.size();
+      std::vector<double> x(3 * m.vertices.size()), vel(3 * m.vertices.size());
+      for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+        const Vec3 u = mo.velocity_at(m.vertices[v]) * scale_.velocity;
+        for (int d = 0; d < 3; ++d) x[3 * v + d] = m.vertices[v][d] * scale_.length, vel[3 * v + d] = u[d];
+      }
+      std::vector<double> p(nt, 0.0), t(3 * nt, 0.0), shear(3 * nt, 0.0);
+      if (b < int(traction_.size()))
+        for (std::size_t k = 0; k < nt; ++k) {
+          const Vec3 n = triangle_normal(m.vertices, m.triangles[k]);
+          const Vec3 tk = traction_[b].traction[k] * scale_.pressure();
+          const double pk = traction_[b].pressure[k] * scale_.pressure();
+          const Vec3 sk = tk + pk * n;  // the viscous part, tangential at a rigid wall
+          p[k] = pk;
+          for (int d = 0; d < 3; ++d) t[3 * k + d] = tk[d], shear[3 * k + d] = sk[d];
+        }
+      std::vector<Vec3> points(m.vertices.size());
+      for (std::size_t v = 0; v < points.size(); ++v) points[v] = m.vertices[v] * scale_.length;
+      fs::create_directories(file.parent_path());
+      write_vtp(file, points, m.triangles, {{"velocity", {vel, 3}}},
+                {{"pressure", {p, 1}}, {"traction", {t, 3}}, {"shear", {shear, 3}}});
+    }
+    series.add(time_s, file);
+  }
+}
+
+Json FlowBodies::summary() const {
+  Json list = Json::array();
+  const double force = scale_.pressure() * scale_.length * scale_.length, torque = force * scale_.length;
+  for (int b = 0; b < count(); ++b) {
+    Json j = Json::object();
+    j["name"] = names_[b];
+    j["shape"] = shapes_[b];
+    j["triangles"] = (double)bodies_->surfaces()[b].triangles.size();
+    if (b < int(traction_.size())) {
+      const SurfaceTraction& tr = traction_[b];
+      j["force_N"] = Json::Array{tr.force[0] * force, tr.force[1] * force, tr.force[2] * force};
+      j["torque_Nm"] = Json::Array{tr.torque[0] * torque, tr.torque[1] * torque, tr.torque[2] * torque};
+    }
+    list.push_back(j);
+  }
+  Json s = Json::object();
+  s["bodies"] = list;
+  const ClassificationStats c = bodies_ ? bodies_->stats().classification : ClassificationStats{};
+  s["ib_nodes"] = (double)c.ib_nodes;
+  s["solid_nodes"] = (double)c.solid_nodes;
+  s["ib_updates"] = (double)updates_;
+  s["ib_update_wall_s"] = update_seconds_;
+  s["fresh_nodes"] = (double)fresh_nodes_;
+  s["fresh_forced"] = (double)fresh_forced_;
+  s["volume_flux_correction"] = flux_correction_;
+  Json notes = Json::array();
+  for (const auto& n : notes_) notes.push_back(n);
+  s["notes"] = notes;
+  return s;
+}
+
+}  // namespace hibmpm

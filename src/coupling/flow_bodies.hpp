@@ -1,0 +1,70 @@
+#pragma once
+// The case's [[body]] tables inside a flow run: surfaces built and checked from the case,
+// placed and classified before every physical step (ImmersedBodies), the surface tractions
+// after it, and what the run writes of them: series.csv columns (reference point, its
+// velocity, force, torque per body, SI), one .vtp per body and field output step, and the
+// summary. Reference units inside, SI outside, as the rest of the run.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coupling/setup.hpp"
+#include "ib/immersed_bodies.hpp"
+#include "io/vtk.hpp"
+#include "util/json.hpp"
+
+namespace hibmpm {
+
+/// Bodies of a case in SI units before the run's scaling is known (it depends on them).
+struct CaseBodies {
+  std::vector<NamedSurface> surfaces;
+  std::vector<std::string> notes;  // repaired orientations
+  double length = 0.0;             // first body's diameter (circumscribed about its box centre), 0 without bodies
+  double speed = 0.0;              // largest speed of a body point over the run (m/s)
+};
+
+/// Builds and checks the case's bodies (inside `domain`, no overlap, and a moving body stays
+/// inside the domain until time.end). Throws InputError naming the key.
+CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domain);
+
+class FlowBodies {
+ public:
+  /// `grid`: the solver's grid (reference units); `bodies` from case_bodies().
+  FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, CaseBodies bodies);
+
+  int count() const { return bodies_ ? bodies_->count() : 0; }
+  bool moving() const { return moving_; }
+  /// Whether the §2.10 volume-flux correction is on (immersed_boundary.volume_flux_correction).
+  bool volume_flux_correction() const { return flux_correction_; }
+
+  /// Places and classifies the bodies at reference time t and installs the IB treatment.
+  /// Collective.
+  void update(FluidSolver& solver, double t);
+  /// Surface tractions of every body from the solver's current state. Collective.
+  void sample(const FluidSolver& solver);
+
+  /// series.csv columns and the values of the last sample (SI).
+  std::vector<std::string> columns() const;
+  void append_values(std::vector<double>& row) const;
+  /// surfaces/<name>_<step>.vtp per body with pressure, traction, shear (Pa) per triangle and
+  /// the surface velocity (m/s) per vertex; each added to `series` at `time_s`. Rank 0 writes.
+  void write_surfaces(const std::filesystem::path& out, long long step, double time_s, TimeSeries& series) const;
+  static std::filesystem::path surface_file(const std::filesystem::path& out, const std::string& name, long long step);
+  const std::vector<std::string>& names() const { return names_; }
+  /// Per-body entries of summary.json (last sample, last classification, IB update times).
+  Json summary() const;
+
+ private:
+  Scaling scale_;
+  std::vector<std::string> names_, notes_;
+  std::vector<std::string> shapes_;
+  std::unique_ptr<ImmersedBodies> bodies_;
+  std::vector<SurfaceTraction> traction_;
+  bool moving_ = false, flux_correction_ = false;
+  bool root_ = false;
+  double update_seconds_ = 0.0;
+  long long updates_ = 0, fresh_nodes_ = 0, fresh_forced_ = 0;
+};
+
+}  // namespace hibmpm

@@ -1,0 +1,1 @@
+hibmpm_add_test(test_expression SOURCES test_expression.cpp)
