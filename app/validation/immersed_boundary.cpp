@@ -109,19 +109,22 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
     runs.push_back(vf::sphere_flow_run(ctx.comm, s));
     const auto& run = runs.back();
     unconverged += run.run.report.converged ? 0 : 1;
-    log += fmt::format("Cd = {:.4f} (pressure {:.4f}; probes at 0.75 h and 1.5 h {:.4f}; momentum balance {:.4f}, "
-                       "control box {:.4f}, outflow/inflow volume flux - 1 = {:.1e}), L/d = {:.3f} on ",
-                       run.cd, run.cd_pressure, run.cd_near_probe, run.cd_momentum, run.cd_control_box, run.volume_flux_imbalance,
-                       run.recirculation_length) +
+    log += fmt::format(
+               "Cd = {:.4f} (surface probes {:.4f}, their pressure part {:.4f}; probes at 0.75 h and 1.5 h "
+               "{:.4f}; domain momentum balance {:.4f}, control box {:.4f}, outflow/inflow volume flux - 1 = "
+               "{:.1e}), L/d = {:.3f} on ",
+               run.cd_ib_balance, run.cd, run.cd_pressure, run.cd_near_probe, run.cd_momentum, run.cd_control_box,
+               run.volume_flux_imbalance, run.recirculation_length) +
            sphere_log(run);
   }
   const auto& fine = runs.back();
   const std::string grid = sphere_grid(fine);
   r.rows.push_back(
-      {"cd_rel_err", std::fabs(fine.cd_control_box / kCd - 1.0), 0.0, full ? 0.03 : 0.06, Sense::at_most, grid});
+      {"cd_rel_err", std::fabs(fine.cd_ib_balance / kCd - 1.0), 0.0, full ? 0.03 : 0.06, Sense::at_most, grid});
   r.rows.push_back({"recirc_rel_err", std::fabs(fine.recirculation_length / kWake - 1.0), 0.0, full ? 0.05 : 0.10,
                     Sense::at_most, grid});
-  r.rows.push_back({"cd", fine.cd_control_box, kCd, std::nullopt, Sense::at_most, grid});
+  r.rows.push_back({"cd", fine.cd_ib_balance, kCd, std::nullopt, Sense::at_most, grid});
+  r.rows.push_back({"cd_control_box", fine.cd_control_box, kCd, std::nullopt, Sense::at_most, grid});
   r.rows.push_back({"cd_domain_balance", fine.cd_momentum, kCd, std::nullopt, Sense::at_most, grid});
   r.rows.push_back({"cd_surface_probes", fine.cd, kCd, std::nullopt, Sense::at_most, grid});
   r.rows.push_back({"recirculation_length", fine.recirculation_length, kWake, std::nullopt, Sense::at_most, grid});
@@ -139,19 +142,24 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
       f << "\n";
     }
   }
-  r.notes = fmt::format(
-      "Uniform stream U past a fixed sphere of diameter d at Re = U d / nu = 100: inflow at x = -{}d, zero-gradient "
-      "outflow (p = 0) at x = {}d, slip walls at +-{}d; uniform spacing in the box [-{}d, {}d] x [-{}d, {}d]^2, "
-      "spacing growing by about {:.0f}% per cell outside it at d/h = 16 (one map refined). IB velocity by the "
-      "quadratic wall profile through the first fluid/IB host cell (NUMERICS §2.6). Steady FAS multigrid "
-      "iterations (JST dissipation in momentum 1/64) from the uniform stream to a residual drop of {:.0e}. Cd = F_x / "
-      "(rho U^2 pi d^2 / 8) from the momentum balance of a box of grid planes 0.2 d off the sphere (the row); the "
-      "balance of the whole domain and the probe-method surface tractions (NUMERICS §2.11, which lose a large part "
-      "of the drag at these resolutions) are reported beside it. L/d from the end of the reversed flow on "
-      "the wake axis (linear zero crossing) to the rear of the sphere. Reference: Johnson & Patel (1999, JFM 378), "
-      "Cd = {}, L/d = {}. Quick: one grid, looser bounds (6% and 10%). ",
-      s.upstream, s.downstream, s.half_width, s.band_upstream, s.band_downstream, s.band_side, s.band_side,
-      100.0 * s.growth, s.relative_drop, kCd, kWake) + log;
+  r.notes =
+      fmt::format(
+          "Uniform stream U past a fixed sphere of diameter d at Re = U d / nu = 100: inflow at x = -{}d, "
+          "zero-gradient "
+          "outflow (p = 0) at x = {}d, slip walls at +-{}d; uniform spacing in the box [-{}d, {}d] x [-{}d, {}d]^2, "
+          "spacing growing by about {:.0f}% per cell outside it at d/h = 16 (one map refined). IB velocity by the "
+          "quadratic wall profile through the first fluid/IB host cell (NUMERICS §2.6). Steady FAS multigrid "
+          "iterations (JST dissipation in momentum 1/64) from the uniform stream to a residual drop of {:.0e}. Cd = "
+          "F_x / "
+          "(rho U^2 pi d^2 / 8) from the discrete momentum balance of the sphere's IB and solid nodes (the force "
+          "hibmpm reports, NUMERICS §2.11; the row); the balance of a box of grid planes 0.2 d off the sphere, of the "
+          "whole domain and the probe-method surface tractions (which lose a large part of the drag at these "
+          "resolutions) are reported beside it. L/d from the end of the reversed flow on "
+          "the wake axis (linear zero crossing) to the rear of the sphere. Reference: Johnson & Patel (1999, JFM 378), "
+          "Cd = {}, L/d = {}. Quick: one grid, looser bounds (6% and 10%). ",
+          s.upstream, s.downstream, s.half_width, s.band_upstream, s.band_downstream, s.band_side, s.band_side,
+          100.0 * s.growth, s.relative_drop, kCd, kWake) +
+      log;
   return r;
 }
 
@@ -232,23 +240,30 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
   bar.finish();
   const std::string grid = fmt::format("{}x{}x{} band-stretched along the path, h = d/{:.1f}, {} triangles, dt = {:.4f} d/U",
                                        run.nodes[0], run.nodes[1], run.nodes[2], 1.0 / run.h, run.triangles, run.dt);
-  r.rows.push_back({"cd_rel_err", std::fabs(run.cd_mean / fixed.cd - 1.0), 0.0, full ? 0.05 : 0.08, Sense::at_most,
-                    grid});
-  r.rows.push_back({"force_oscillation", run.force_oscillation, 0.0, full ? 0.05 : 0.08, Sense::at_most, grid});
-  r.rows.push_back({"cd_moving", run.cd_mean, fixed.cd, std::nullopt, Sense::at_most, grid});
-  r.rows.push_back({"cd_fixed", fixed.cd, std::nullopt, std::nullopt, Sense::at_most, sphere_grid(fixed)});
+  // The rows judge the force hibmpm reports (the discrete momentum balance); the surface
+  // tractions are reported beside it.
+  r.rows.push_back({"cd_rel_err", std::fabs(run.cd_balance_mean / fixed.cd_ib_balance - 1.0), 0.0, full ? 0.05 : 0.08,
+                    Sense::at_most, grid});
+  r.rows.push_back({"force_oscillation", run.force_oscillation_balance, 0.0, full ? 0.05 : 0.08, Sense::at_most, grid});
+  r.rows.push_back({"cd_moving", run.cd_balance_mean, fixed.cd_ib_balance, std::nullopt, Sense::at_most, grid});
+  r.rows.push_back({"cd_fixed", fixed.cd_ib_balance, std::nullopt, std::nullopt, Sense::at_most, sphere_grid(fixed)});
+  r.rows.push_back(
+      {"cd_rel_err_surface", std::fabs(run.cd_mean / fixed.cd - 1.0), 0.0, std::nullopt, Sense::at_most, grid});
+  r.rows.push_back({"force_oscillation_surface", run.force_oscillation, 0.0, std::nullopt, Sense::at_most, grid});
   r.rows.push_back({"cd_fixed_domain_balance", fixed.cd_momentum, std::nullopt, std::nullopt, Sense::at_most,
                     sphere_grid(fixed)});
   r.rows.push_back({"unconverged_steps", double(run.unconverged_steps), 0.0, std::nullopt, Sense::at_most, grid});
   if (mpi_rank(ctx.comm) == 0) {
     const auto csv = ctx.dir / "force_history.csv", png = ctx.dir / "force_history.png";
     std::ofstream out(csv);
-    out << "travel (d),Cd moving,Cd pressure part,Cd fixed sphere\n";
+    out << "travel (d),Cd moving,Cd moving (surface tractions),Cd pressure part,Cd fixed sphere\n";
     for (std::size_t n = 0; n < run.t.size(); ++n)
-      out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g}\n", run.t[n], run.cd[n], run.cd_pressure[n], fixed.cd);
+      out << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.8g}\n", run.t[n], run.cd_balance[n], run.cd[n],
+                         run.cd_pressure[n], fixed.cd_ib_balance);
     out.close();
-    if (run_plot_script("plot_series.py", {csv.string(), png.string(), "travel (d)", "Cd moving", "Cd pressure part",
-                                           "Cd fixed sphere", "--ylim", "0", std::to_string(2.0 * fixed.cd)}))
+    if (run_plot_script("plot_series.py", {csv.string(), png.string(), "travel (d)", "Cd moving",
+                                           "Cd moving (surface tractions)", "Cd pressure part", "Cd fixed sphere",
+                                           "--ylim", "0", std::to_string(2.0 * fixed.cd_ib_balance)}))
       r.plots.push_back("force_history.png");
   }
   const double steps = std::max<double>(1.0, double(run.t.size()));
@@ -259,16 +274,17 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
       "and the grid reclassified; nodes it uncovers are IB nodes in their first step (NUMERICS §2.9), solid nodes "
       "carry the body velocity; quadratic IB wall profile as in sphere_re100. dt = {:.4f} d/U (body CFL {}), BDF2, "
       "FAS multigrid in pseudo time (beta = {:.0f}). Drag "
-      "from the probe-method surface tractions (NUMERICS §2.11) after every step; cd_rel_err compares its mean over "
-      "the last 2 diameters with the same tractions on this code's fixed sphere at the same Re, resolution and "
-      "cross-section (steady, inflow {}d upstream); force_oscillation = peak-to-peak Cd over the last 2 diameters / "
-      "mean. Fresh nodes {} (forced IB {}), dead nodes {}; {:.1f} multigrid cycles per step; IB update {:.2f} s per "
-      "step; {:.0f} s in all (fixed sphere {:.0f} s). The probe tractions lose part of the drag at this resolution "
-      "(fixed sphere: whole-domain momentum balance Cd = {:.3f}), which the comparison cancels. Quick: d/h = 8, "
-      "bounds 8%. ",
-      s.re, s.travel, s.half_width, s.ahead, s.behind, run.dt, s.body_cfl, run.beta, f.upstream, run.fresh_nodes,
-      run.fresh_forced, run.dead_nodes, run.pseudo_iterations / steps, run.wall_update / steps, run.wall_seconds,
-      fixed.run.wall_seconds, fixed.cd_momentum);
+      "after every step from the discrete momentum balance of the body's IB and solid nodes (NUMERICS §2.11, with "
+      "the change of the IB layer's momentum over the step); cd_rel_err compares its mean over the last 2 diameters "
+      "with the same force on this code's fixed sphere at the same Re, resolution and cross-section (steady, inflow "
+      "{}d upstream); force_oscillation = peak-to-peak Cd over the last 2 diameters / mean. The *_surface rows do "
+      "the same with the probe-method surface tractions (mean {:.3f} moving, {:.3f} fixed; the fixed sphere's "
+      "balance gives {:.3f}, its whole-domain balance {:.3f}). Fresh nodes {} (forced IB {}), dead nodes {}; {:.1f} "
+      "multigrid cycles per step; IB update {:.2f} s per step; {:.0f} s in all (fixed sphere {:.0f} s). Quick: "
+      "d/h = 8, bounds 8%. ",
+      s.re, s.travel, s.half_width, s.ahead, s.behind, run.dt, s.body_cfl, run.beta, f.upstream, run.cd_mean, fixed.cd,
+      fixed.cd_ib_balance, fixed.cd_momentum, run.fresh_nodes, run.fresh_forced, run.dead_nodes,
+      run.pseudo_iterations / steps, run.wall_update / steps, run.wall_seconds, fixed.run.wall_seconds);
   return r;
 }
 

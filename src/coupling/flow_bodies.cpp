@@ -135,7 +135,9 @@ void FlowBodies::update(FluidSolver& solver, double t) {
   fresh_forced_ += st.classification.fresh_forced;
 }
 
-void FlowBodies::sample(const FluidSolver& solver) {
+void FlowBodies::sample(const FluidSolver& solver, double dt) {
+  if (!bodies_) return;
+  force_ = bodies_->momentum_forces(solver, dt);
   traction_.clear();
   for (int b = 0; b < count(); ++b) traction_.push_back(bodies_->traction(solver, b));
 }
@@ -143,7 +145,8 @@ void FlowBodies::sample(const FluidSolver& solver) {
 std::vector<std::string> FlowBodies::columns() const {
   std::vector<std::string> c;
   for (const auto& n : names_)
-    for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tx", "ty", "tz"})
+    for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tx", "ty", "tz", "fx_surface",
+                          "fy_surface", "fz_surface"})
       c.push_back(fmt::format("{}.{}", n, q));
   return c;
 }
@@ -152,11 +155,12 @@ void FlowBodies::append_values(std::vector<double>& row) const {
   const double force = scale_.pressure() * scale_.length * scale_.length, torque = force * scale_.length;
   for (int b = 0; b < count(); ++b) {
     const RigidMotion& m = bodies_->motions()[b];
-    const SurfaceTraction* tr = b < int(traction_.size()) ? &traction_[b] : nullptr;
+    const bool sampled = b < int(traction_.size());
     for (int d = 0; d < 3; ++d) row.push_back(m.center[d] * scale_.length);
     for (int d = 0; d < 3; ++d) row.push_back(m.velocity[d] * scale_.velocity);
-    for (int d = 0; d < 3; ++d) row.push_back(tr ? tr->force[d] * force : 0.0);
-    for (int d = 0; d < 3; ++d) row.push_back(tr ? tr->torque[d] * torque : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(sampled ? force_[b][d] * force : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].torque[d] * torque : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].force[d] * force : 0.0);
   }
 }
 
@@ -206,7 +210,9 @@ Json FlowBodies::summary() const {
     j["triangles"] = (double)bodies_->surfaces()[b].triangles.size();
     if (b < int(traction_.size())) {
       const SurfaceTraction& tr = traction_[b];
-      j["force_N"] = Json::Array{tr.force[0] * force, tr.force[1] * force, tr.force[2] * force};
+      const Vec3& f = force_[b];
+      j["force_N"] = Json::Array{f[0] * force, f[1] * force, f[2] * force};
+      j["force_surface_N"] = Json::Array{tr.force[0] * force, tr.force[1] * force, tr.force[2] * force};
       j["torque_Nm"] = Json::Array{tr.torque[0] * torque, tr.torque[1] * torque, tr.torque[2] * torque};
     }
     list.push_back(j);

@@ -1,9 +1,10 @@
 #pragma once
 // The case's [[body]] tables inside a flow run: surfaces built and checked from the case,
-// placed and classified before every physical step (ImmersedBodies), the surface tractions
-// after it, and what the run writes of them: series.csv columns (reference point, its
-// velocity, force, torque per body, SI), one .vtp per body and field output step, and the
-// summary. Reference units inside, SI outside, as the rest of the run.
+// placed and classified before every physical step (ImmersedBodies), the forces after it, and
+// what the run writes of them: series.csv columns per body (reference point, its velocity,
+// the force from the discrete momentum balance, the torque and the force from the surface
+// tractions, SI), one .vtp per body and field output step, and the summary. Reference units inside, SI outside, as the
+// rest of the run.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -41,8 +42,10 @@ class FlowBodies {
   /// Places and classifies the bodies at reference time t and installs the IB treatment.
   /// Collective.
   void update(FluidSolver& solver, double t);
-  /// Surface tractions of every body from the solver's current state. Collective.
-  void sample(const FluidSolver& solver);
+  /// Forces of every body from the solver's current state: the discrete momentum balance
+  /// (ImmersedBodies::momentum_forces; dt: the step just taken, 0 for steady) and the surface
+  /// tractions. Collective.
+  void sample(const FluidSolver& solver, double dt);
 
   /// series.csv columns and the values of the last sample (SI).
   std::vector<std::string> columns() const;
@@ -61,6 +64,7 @@ class FlowBodies {
   std::vector<std::string> shapes_;
   std::unique_ptr<ImmersedBodies> bodies_;
   std::vector<SurfaceTraction> traction_;
+  std::vector<Vec3> force_;  // momentum balance
   bool moving_ = false, flux_correction_ = false;
   bool root_ = false;
   double update_seconds_ = 0.0;

@@ -18,6 +18,7 @@
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 #include "util/atomic_file.hpp"
+#include "util/collective.hpp"
 #include "util/errors.hpp"
 #include "util/json.hpp"
 #include "util/progress.hpp"
@@ -173,7 +174,7 @@ class Run {
       bodies_->update(*solver_, solver_->time());
       solver_->initialize();
     }
-    bodies_->sample(*solver_);
+    bodies_->sample(*solver_, 0.0);
     // Steady runs count pseudo iterations where unsteady runs count steps.
     std::vector<std::string> columns = {cfg_.time.steady ? "pseudo_iteration" : "step", "pseudo_iterations",
                                         "residual", "divergence"};
@@ -247,7 +248,7 @@ class Run {
     while (solver_->step_count() < cap) {
       if (bodies_->moving()) bodies_->update(*solver_, solver_->time() + dt);
       last = solver_->step(dt);
-      bodies_->sample(*solver_);
+      bodies_->sample(*solver_, dt);
       total_pseudo_ += last.pseudo_iterations;
       after_step(last);
       progress.update(solver_->step_count(), sim_time(), double(solver_->step_count()) / double(cap),
@@ -263,7 +264,7 @@ class Run {
     double first = -1.0;
     while (total_pseudo_ < budget) {
       last = solver_->solve_steady(std::min(kSteadyChunk, budget - int(total_pseudo_)), 0.0);
-      bodies_->sample(*solver_);
+      bodies_->sample(*solver_, 0.0);
       if (first < 0) first = last.residual0;
       total_pseudo_ += last.pseudo_iterations;
       pseudo_step_ += 1;
@@ -305,19 +306,22 @@ class Run {
   }
 
   void write_fields(long long step) {
-    const FlowState& q = solver_->state();
-    for (int c = 0; c < 4; ++c) {
-      const double s = c == 0 ? scale_.pressure() : scale_.velocity;
-      const double* src = q[c].data();
-      double* dst = (*si_fields_)[c].data();
-      for (std::size_t o = 0; o < q[c].size(); ++o) dst[o] = s * src[o];
-    }
-    si_fields_->exchange();
-    const auto file = writer_->write(int(step), {{"pressure", si_fields_->p}},
-                                     {{"velocity", {si_fields_->u, si_fields_->v, si_fields_->w}}});
-    pvd_->add(sim_time(), file);
-    if (surface_pvd_) bodies_->write_surfaces(out_, step, sim_time(), *surface_pvd_);
-    outputs_.emplace_back(sim_time(), step);
+    // A failed write on any rank stops every rank (exit 2), no rank waits in a collective.
+    run_collectively(comm_, [&] {
+      const FlowState& q = solver_->state();
+      for (int c = 0; c < 4; ++c) {
+        const double s = c == 0 ? scale_.pressure() : scale_.velocity;
+        const double* src = q[c].data();
+        double* dst = (*si_fields_)[c].data();
+        for (std::size_t o = 0; o < q[c].size(); ++o) dst[o] = s * src[o];
+      }
+      si_fields_->exchange();
+      const auto file = writer_->write(int(step), {{"pressure", si_fields_->p}},
+                                       {{"velocity", {si_fields_->u, si_fields_->v, si_fields_->w}}});
+      pvd_->add(sim_time(), file);
+      if (surface_pvd_) bodies_->write_surfaces(out_, step, sim_time(), *surface_pvd_);
+      outputs_.emplace_back(sim_time(), step);
+    });
   }
 
   // After a resume the .pvd is rebuilt from the outputs recorded in the checkpoint.
@@ -330,22 +334,25 @@ class Run {
   }
 
   void save_checkpoint() {
-    Checkpoint c;
-    c.time = solver_->time();
-    c.step = solver_->step_count();
-    const FluidHistory h = solver_->history();
-    c.add("history", {h.dt_prev, h.have_nm1 ? 1.0 : 0.0, double(total_pseudo_), double(pseudo_step_)});
-    const char* names[4] = {"p", "u", "v", "w"};
-    for (int comp = 0; comp < 4; ++comp) {
-      c.add(fmt::format("q.{}", names[comp]), solver_->state()[comp].gather());
-      c.add(fmt::format("qn.{}", names[comp]), solver_->level_n()[comp].gather());
-      c.add(fmt::format("qnm1.{}", names[comp]), solver_->level_nm1()[comp].gather());
-    }
-    std::vector<double> times, steps;
-    for (const auto& [t, n] : outputs_) times.push_back(t), steps.push_back(double(n));
-    c.add("output_times", times);
-    c.add("output_steps", steps);
-    if (root_) write_checkpoint(out_ / kCheckpointName, c);
+    // A failed write on any rank stops every rank (exit 2), no rank waits in a collective.
+    run_collectively(comm_, [&] {
+      Checkpoint c;
+      c.time = solver_->time();
+      c.step = solver_->step_count();
+      const FluidHistory h = solver_->history();
+      c.add("history", {h.dt_prev, h.have_nm1 ? 1.0 : 0.0, double(total_pseudo_), double(pseudo_step_)});
+      const char* names[4] = {"p", "u", "v", "w"};
+      for (int comp = 0; comp < 4; ++comp) {
+        c.add(fmt::format("q.{}", names[comp]), solver_->state()[comp].gather());
+        c.add(fmt::format("qn.{}", names[comp]), solver_->level_n()[comp].gather());
+        c.add(fmt::format("qnm1.{}", names[comp]), solver_->level_nm1()[comp].gather());
+      }
+      std::vector<double> times, steps;
+      for (const auto& [t, n] : outputs_) times.push_back(t), steps.push_back(double(n));
+      c.add("output_times", times);
+      c.add("output_steps", steps);
+      if (root_) write_checkpoint(out_ / kCheckpointName, c);
+    });
   }
 
   void restore() {
@@ -376,41 +383,44 @@ class Run {
   }
 
   void write_summary(const std::string& status, const StepReport& last, double wall) {
-    if (!root_) return;
-    Json s = Json::object();
-    s["case"] = cfg_.name;
-    s["description"] = cfg_.description;
-    s["case_file"] = fs::absolute(file_->file()).string();
-    s["hibmpm"] = fmt::format("{} ({})", version(), git_commit());
-    s["status"] = status;
-    Json grid = Json::object();
-    grid["type"] = cfg_.grid.type;
-    grid["nodes"] = Json::Array{cfg_.grid.nodes[0], cfg_.grid.nodes[1], cfg_.grid.nodes[2]};
-    grid["node_count"] = (double)grid_->node_count();
-    const Int3 rg = grid_->rank_grid();
-    grid["rank_grid"] = Json::Array{rg[0], rg[1], rg[2]};
-    s["grid"] = grid;
-    s["ranks"] = mpi_size(comm_);
-    Json sc = Json::object();
-    sc["length_m"] = scale_.length;
-    sc["velocity_m_per_s"] = scale_.velocity;
-    sc["density_kg_per_m3"] = scale_.density;
-    sc["time_s"] = scale_.time();
-    sc["pressure_Pa"] = scale_.pressure();
-    sc["reynolds"] = scale_.reynolds(cfg_.fluid.viscosity);
-    s["scaling"] = sc;
-    s["steady"] = cfg_.time.steady;
-    s["steps"] = solver_->step_count();
-    s["pseudo_iterations"] = (double)total_pseudo_;
-    s["time_s"] = sim_time();
-    s["wall_s"] = wall;
-    Json m = Json::object();
-    m["residual"] = last.residual;
-    m["divergence"] = last.divergence;
-    m["converged"] = last.converged;
-    s["final"] = m;
-    if (bodies_->count() > 0) s["immersed_boundary"] = bodies_->summary();
-    write_file_atomic(out_ / "summary.json", s.dump() + "\n");
+    // A failed write on any rank stops every rank (exit 2), no rank waits in a collective.
+    run_collectively(comm_, [&] {
+      if (!root_) return;
+      Json s = Json::object();
+      s["case"] = cfg_.name;
+      s["description"] = cfg_.description;
+      s["case_file"] = fs::absolute(file_->file()).string();
+      s["hibmpm"] = fmt::format("{} ({})", version(), git_commit());
+      s["status"] = status;
+      Json grid = Json::object();
+      grid["type"] = cfg_.grid.type;
+      grid["nodes"] = Json::Array{cfg_.grid.nodes[0], cfg_.grid.nodes[1], cfg_.grid.nodes[2]};
+      grid["node_count"] = (double)grid_->node_count();
+      const Int3 rg = grid_->rank_grid();
+      grid["rank_grid"] = Json::Array{rg[0], rg[1], rg[2]};
+      s["grid"] = grid;
+      s["ranks"] = mpi_size(comm_);
+      Json sc = Json::object();
+      sc["length_m"] = scale_.length;
+      sc["velocity_m_per_s"] = scale_.velocity;
+      sc["density_kg_per_m3"] = scale_.density;
+      sc["time_s"] = scale_.time();
+      sc["pressure_Pa"] = scale_.pressure();
+      sc["reynolds"] = scale_.reynolds(cfg_.fluid.viscosity);
+      s["scaling"] = sc;
+      s["steady"] = cfg_.time.steady;
+      s["steps"] = solver_->step_count();
+      s["pseudo_iterations"] = (double)total_pseudo_;
+      s["time_s"] = sim_time();
+      s["wall_s"] = wall;
+      Json m = Json::object();
+      m["residual"] = last.residual;
+      m["divergence"] = last.divergence;
+      m["converged"] = last.converged;
+      s["final"] = m;
+      if (bodies_->count() > 0) s["immersed_boundary"] = bodies_->summary();
+      write_file_atomic(out_ / "summary.json", s.dump() + "\n");
+    });
   }
 
   MPI_Comm comm_;

@@ -12,6 +12,7 @@
 #include "solid/mpm_solver.hpp"
 #include "solid/verification.hpp"
 #include "util/atomic_file.hpp"
+#include "util/collective.hpp"
 #include "util/errors.hpp"
 #include "util/json.hpp"
 #include "util/progress.hpp"
@@ -158,54 +159,62 @@ class SolidRun {
   }
 
   void write_output(long long step, double t, TimeSeries& surfaces, TimeSeries& points) const {
-    if (!root_) return;
-    for (const auto& b : bodies_) {
-      const MaterialPoints& p = b.solver.points();
-      std::vector<double> vel(3 * p.size()), disp(3 * p.size());
-      for (std::size_t i = 0; i < p.size(); ++i)
-        for (int d = 0; d < 3; ++d) vel[3 * i + d] = p.v[i][d], disp[3 * i + d] = p.x[i][d] - b.reference.vertices[i][d];
-      const DataArrays data = {{"velocity", {vel, 3}}, {"displacement", {disp, 3}}, {"mass", {p.m, 1}}};
-      const fs::path vtp = out_ / "surfaces" / fmt::format("{}_{:06d}.vtp", b.cfg.name, step);
-      write_vtp(vtp, p.x, b.solver.triangles(), data);
-      surfaces.add(t, vtp);
-      const fs::path vtu = out_ / "points" / fmt::format("{}_{:06d}.vtu", b.cfg.name, step);
-      write_vtu_points(vtu, p.x, data);
-      points.add(t, vtu);
-    }
+    // A failed write on any rank stops every rank (exit 2), no rank waits in a collective.
+    run_collectively(comm_, [&] {
+      if (!root_) return;
+      for (const auto& b : bodies_) {
+        const MaterialPoints& p = b.solver.points();
+        std::vector<double> vel(3 * p.size()), disp(3 * p.size());
+        for (std::size_t i = 0; i < p.size(); ++i)
+          for (int d = 0; d < 3; ++d)
+            vel[3 * i + d] = p.v[i][d], disp[3 * i + d] = p.x[i][d] - b.reference.vertices[i][d];
+        const DataArrays data = {{"velocity", {vel, 3}}, {"displacement", {disp, 3}}, {"mass", {p.m, 1}}};
+        const fs::path vtp = out_ / "surfaces" / fmt::format("{}_{:06d}.vtp", b.cfg.name, step);
+        write_vtp(vtp, p.x, b.solver.triangles(), data);
+        surfaces.add(t, vtp);
+        const fs::path vtu = out_ / "points" / fmt::format("{}_{:06d}.vtu", b.cfg.name, step);
+        write_vtu_points(vtu, p.x, data);
+        points.add(t, vtu);
+      }
+    });
   }
 
   void write_summary(const std::string& status, long long steps, long long substeps, double t, double wall) const {
-    if (!root_) return;
-    Json s = Json::object();
-    s["case"] = cfg_.name;
-    s["description"] = cfg_.description;
-    s["case_file"] = fs::absolute(file_.file()).string();
-    s["hibmpm"] = fmt::format("{} ({})", version(), git_commit());
-    s["status"] = status;
-    s["mode"] = "solid-only";
-    s["ranks"] = mpi_size(comm_);
-    s["steps"] = (double)steps;
-    s["solid_substeps"] = (double)substeps;
-    s["time_s"] = t;
-    s["wall_s"] = wall;
-    Json bodies = Json::array();
-    for (const auto& b : bodies_) {
-      Json j = Json::object();
-      j["name"] = b.cfg.name;
-      j["triangles"] = (double)b.solver.triangles().size();
-      j["material_points"] = (double)b.solver.points().size();
-      j["pressure_Pa"] = b.solver.pressure();
-      const double l = stretch(b);
-      j["stretch"] = l;
-      j["stretch_volume"] = volume_stretch(b);
-      j["kinetic_energy_J"] = b.solver.kinetic_energy();
-      if (b.cfg.law == "mooney_rivlin") {  // the analytic thin-sphere pressure at the reached stretch
-        j["thin_sphere_pressure_Pa"] = balloon_pressure(MembraneMooneyRivlin{b.cfg.c1, b.cfg.c2, b.cfg.thickness}, b.r0, l);
+    // A failed write on any rank stops every rank (exit 2), no rank waits in a collective.
+    run_collectively(comm_, [&] {
+      if (!root_) return;
+      Json s = Json::object();
+      s["case"] = cfg_.name;
+      s["description"] = cfg_.description;
+      s["case_file"] = fs::absolute(file_.file()).string();
+      s["hibmpm"] = fmt::format("{} ({})", version(), git_commit());
+      s["status"] = status;
+      s["mode"] = "solid-only";
+      s["ranks"] = mpi_size(comm_);
+      s["steps"] = (double)steps;
+      s["solid_substeps"] = (double)substeps;
+      s["time_s"] = t;
+      s["wall_s"] = wall;
+      Json bodies = Json::array();
+      for (const auto& b : bodies_) {
+        Json j = Json::object();
+        j["name"] = b.cfg.name;
+        j["triangles"] = (double)b.solver.triangles().size();
+        j["material_points"] = (double)b.solver.points().size();
+        j["pressure_Pa"] = b.solver.pressure();
+        const double l = stretch(b);
+        j["stretch"] = l;
+        j["stretch_volume"] = volume_stretch(b);
+        j["kinetic_energy_J"] = b.solver.kinetic_energy();
+        if (b.cfg.law == "mooney_rivlin") {  // the analytic thin-sphere pressure at the reached stretch
+          j["thin_sphere_pressure_Pa"] =
+              balloon_pressure(MembraneMooneyRivlin{b.cfg.c1, b.cfg.c2, b.cfg.thickness}, b.r0, l);
+        }
+        bodies.push_back(j);
       }
-      bodies.push_back(j);
-    }
-    s["bodies"] = bodies;
-    write_file_atomic(out_ / "summary.json", s.dump() + "\n");
+      s["bodies"] = bodies;
+      write_file_atomic(out_ / "summary.json", s.dump() + "\n");
+    });
   }
 
   const CaseFile& file_;

@@ -82,6 +82,10 @@ void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool 
   if (closed_) remove_mass_imbalance(*metrics_, flags, res);
 }
 
+void FluidLevel::flux_sums(const FluidParams& prm, FlowState& r) const {
+  compute_flux_sums(*metrics_, closure_, prm, q, r);
+}
+
 bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryConditions& bcs,
                                        const PseudoProblem& pb, const StageOneCheck& check, double* update) {
   const Grid& g = *grid_;

@@ -93,12 +93,17 @@ void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const Dissip
 
 }  // namespace
 
+void compute_flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
+                       FlowState& r) {
+  r.fill(0.0);
+  for (int l = 0; l < 3; ++l) accumulate_face_fluxes(l, q.p.grid(), m, closure, prm, q, r);
+}
+
 // NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f
 void compute_residual(const Metrics& m, const NodeFlags& flags, const DissipationClosure& closure,
                       const FluidParams& prm, const FlowState& q, FlowState& r) {
   const Grid& g = q.p.grid();
-  r.fill(0.0);
-  for (int l = 0; l < 3; ++l) accumulate_face_fluxes(l, g, m, closure, prm, q, r);
+  compute_flux_sums(m, closure, prm, q, r);
   // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
   const double fx = prm.body_force[0], fy = prm.body_force[1], fz = prm.body_force[2];
   const double* __restrict vol = m.volume.data();

@@ -23,6 +23,13 @@ Box interior_box(const Grid& grid);
 void compute_residual(const Metrics& metrics, const NodeFlags& flags, const DissipationClosure& closure,
                       const FluidParams& params, const FlowState& q, FlowState& r);
 
+/// The face-flux sums of R(Q) alone (convective + pressure - viscous + dissipation) at every
+/// owned node whatever its kind: no mask, no body force. Summed over a set of nodes the fluxes
+/// through faces inside the set cancel, leaving the net flux out of the set: the discrete
+/// momentum balance behind a body's force (NUMERICS §2.11). Same preconditions as above.
+void compute_flux_sums(const Metrics& metrics, const DissipationClosure& closure, const FluidParams& params,
+                       const FlowState& q, FlowState& r);
+
 /// Compatibility correction of a closed domain (no face fixes the pressure):
 /// the continuity residuals sum to beta times the net mass flux through the
 /// wall faces, which the central face flux makes O(h^2) but not zero, so the

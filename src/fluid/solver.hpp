@@ -76,6 +76,9 @@ class FluidSolver {
   /// Spatial residual R(Q) of the current state (benchmark entry point;
   /// exchanges ghosts and applies the BCs first).
   void compute_residual(FlowState& r);
+  /// Face-flux sums of the current state at every node, IB and solid included
+  /// (compute_flux_sums); the state must be exchanged, as it is after step() or solve_steady().
+  void flux_sums(FlowState& r) const { fine_.flux_sums(params_, r); }
 
   /// Restart support: the history flags, and restoring all three levels.
   FluidHistory history() const { return {dt_prev_, have_nm1_}; }

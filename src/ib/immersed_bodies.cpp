@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "grid/metrics.hpp"
+
 namespace hibmpm {
 
 namespace {
@@ -95,12 +97,64 @@ void ImmersedBodies::update(FluidSolver& solver, double t) {
   copt.search_radius = opt_.search_radius;
   const IbClassifier::Result cls = classifier_.classify(surfaces_, solver.flags(), copt);
   solver.flags_changed();
+  assign_nodes(solver.flags(), cls.ib_nodes);
   recon_ = std::make_shared<IbReconstruction>(grid_, solver.flags(), surfaces_, cls.ib_nodes, opt_.reconstruction);
   recon_->set_kinematics(rigid_fields(motions_));
   solver.set_immersed_boundary([recon = recon_](FlowState& q) { recon->apply(q); });
   stats_.classification = cls.stats;
   stats_.reconstruction = recon_->stats();
   stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Each owned IB node carries its body; a solid node belongs to the body whose bounding box holds
+// it (the largest winding number where several do).
+void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes) {
+  const std::size_t n = surfaces_.size();
+  layer_.assign(n, {});
+  members_.assign(n, {});
+  for (const IbNode& node : ib_nodes) {
+    const std::ptrdiff_t o = grid_.offset(node.ijk[0], node.ijk[1], node.ijk[2]);
+    layer_[node.body].push_back(o);
+    members_[node.body].push_back(o);
+  }
+  std::vector<Aabb> boxes;
+  for (const SurfaceMesh& m : surfaces_) boxes.push_back(bounding_box(m.vertices));
+  for_each(grid_.owned(), [&](int i, int j, int k) {
+    if (flags(i, j, k) != NodeKind::solid) return;
+    const Vec3 x = grid_.x(i, j, k);
+    int body = -1, holders = 0;
+    double best = -1.0;
+    for (std::size_t b = 0; b < n; ++b)
+      if ((x.array() >= boxes[b].lo.array()).all() && (x.array() <= boxes[b].hi.array()).all())
+        ++holders, body = int(b);
+    if (holders > 1)
+      for (std::size_t b = 0; b < n; ++b) {
+        const double w = winding_number(surfaces_[b].vertices, surfaces_[b].triangles, x);
+        if (w > best) best = w, body = int(b);
+      }
+    if (body >= 0) members_[body].push_back(grid_.offset(i, j, k));
+  });
+}
+
+std::vector<Vec3> ImmersedBodies::momentum_forces(const FluidSolver& solver, double dt) const {
+  if (!flux_) flux_ = std::make_unique<FlowState>(grid_, "ib_flux_");
+  solver.flux_sums(*flux_);
+  const FlowState& q = solver.state();
+  const FlowState& prev = solver.level_nm1();
+  const double* vol = solver.metrics().volume.data();
+  std::vector<double> sum(3 * surfaces_.size(), 0.0);
+  for (std::size_t b = 0; b < surfaces_.size(); ++b) {
+    // Net flux out of the set = -(flux into it) = minus the force on its contents.
+    for (std::ptrdiff_t o : members_[b])
+      for (int d = 0; d < 3; ++d) sum[3 * b + d] -= (*flux_)[1 + d].data()[o];
+    if (dt > 0.0)
+      for (std::ptrdiff_t o : layer_[b])
+        for (int d = 0; d < 3; ++d) sum[3 * b + d] -= vol[o] * (q[1 + d].data()[o] - prev[1 + d].data()[o]) / dt;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, grid_.comm());
+  std::vector<Vec3> f(surfaces_.size());
+  for (std::size_t b = 0; b < f.size(); ++b) f[b] = Vec3(sum[3 * b], sum[3 * b + 1], sum[3 * b + 2]);
+  return f;
 }
 
 SurfaceTraction ImmersedBodies::traction(const FluidSolver& solver, int body) const {

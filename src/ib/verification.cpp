@@ -250,6 +250,7 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   const FlowState& q = c.solver->state();
   out.traction = ib.traction(*c.solver, 0);
   out.cd = out.traction.force[0] / (std::numbers::pi / 8.0);
+  out.cd_ib_balance = ib.momentum_forces(*c.solver, 0.0)[0][0] / (std::numbers::pi / 8.0);
   out.cd_near_probe =
       surface_traction(g, c.solver->flags(), q, bodies[0], 0, ib.reconstruction().kinematics(), re_solver,
                        Vec3::Zero(), 0.75)
@@ -351,21 +352,26 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
     const SurfaceTraction tr = ib.traction(*c.solver, 0);
     out.t.push_back(c.solver->time());
     out.cd.push_back(-tr.force[0] / q_ref);
+    out.cd_balance.push_back(-ib.momentum_forces(*c.solver, out.dt)[0][0] / q_ref);
     out.cd_pressure.push_back(-pressure_force_x(ib.surfaces()[0], tr) / q_ref);
     if (progress) progress(n, steps);
   }
-  // Last two diameters of travel (U = 1: t > travel - 2).
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0.0;
-  int count = 0;
-  for (std::size_t n = 0; n < out.t.size(); ++n) {
-    if (out.t[n] < s.travel - 2.0 - 1e-9) continue;
-    lo = std::min(lo, out.cd[n]);
-    hi = std::max(hi, out.cd[n]);
-    sum += out.cd[n];
-    ++count;
-  }
-  out.cd_mean = count > 0 ? sum / count : 0.0;
-  out.force_oscillation = count > 0 ? (hi - lo) / std::fabs(out.cd_mean) : 0.0;
+  // Mean and peak-to-peak / mean over the last two diameters of travel (U = 1: t > travel - 2).
+  auto last_two = [&](const std::vector<double>& cd, double& mean, double& oscillation) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0.0;
+    int count = 0;
+    for (std::size_t n = 0; n < out.t.size(); ++n) {
+      if (out.t[n] < s.travel - 2.0 - 1e-9) continue;
+      lo = std::min(lo, cd[n]);
+      hi = std::max(hi, cd[n]);
+      sum += cd[n];
+      ++count;
+    }
+    mean = count > 0 ? sum / count : 0.0;
+    oscillation = count > 0 ? (hi - lo) / std::fabs(mean) : 0.0;
+  };
+  last_two(out.cd, out.cd_mean, out.force_oscillation);
+  last_two(out.cd_balance, out.cd_balance_mean, out.force_oscillation_balance);
   out.wall_seconds = seconds_since(t0);
   return out;
 }

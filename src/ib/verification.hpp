@@ -83,6 +83,7 @@ struct SphereFlowRun {
   /// of the surface integral that does not depend on the probes.
   double cd_momentum = 0.0;
   double cd_control_box = 0.0;  // the momentum balance of a box of grid planes within 0.2 d of the sphere
+  double cd_ib_balance = 0.0;   // ImmersedBodies::momentum_forces: the flux into the IB and solid nodes
   double volume_flux_imbalance = 0.0;  // outflow / inflow volume flux - 1 (the IB's net source)
   double torque = 0.0, torque_exact = 0.0;  // z torque (rotating)
   double recirculation_length = -1.0;       // L/d on the wake axis (stream; -1: no reversed flow)
@@ -117,7 +118,8 @@ struct TranslatingSphereRun {
   Int3 nodes{0, 0, 0};
   double h = 0.0, dt = 0.0, beta = 0.0;
   int triangles = 0;
-  std::vector<double> t, cd, cd_pressure;  // after every step (drag along -x)
+  std::vector<double> t, cd, cd_pressure;  // after every step (drag along -x), surface tractions
+  std::vector<double> cd_balance;          // the same from the discrete momentum balance
   std::vector<int> cycles;                 // multigrid cycles of every step
   /// Volume flux out through the outflow plane over U pi d^2 / 4, every step: the IB's net volume
   /// source (a rigid body displaces no net volume, so it would be 0 with exact mass conservation).
@@ -125,6 +127,7 @@ struct TranslatingSphereRun {
   double max_divergence = 0.0;             // ||div v||_inf at the end of a step, max over the steps
   double cd_mean = 0.0;                    // over the last 2 diameters of travel
   double force_oscillation = 0.0;          // peak-to-peak Cd over the last 2 diameters / cd_mean
+  double cd_balance_mean = 0.0, force_oscillation_balance = 0.0;  // the same for cd_balance
   int pseudo_iterations = 0;               // summed over the steps
   int unconverged_steps = 0;
   long long fresh_nodes = 0, fresh_forced = 0, dead_nodes = 0;  // summed over the steps

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <iterator>
 #include <stdexcept>
@@ -12,6 +14,7 @@
 
 #include "grid/petsc.hpp"
 #include "util/atomic_file.hpp"
+#include "util/collective.hpp"
 #include "util/errors.hpp"
 
 namespace hibmpm {
@@ -32,32 +35,6 @@ std::string header_of(const std::vector<std::string>& columns) {
   }
   header += '\n';
   return header;
-}
-
-// Runs `action` on rank 0 and throws on every rank if it failed there, so that
-// a bad file at start-up stops the whole run instead of rank 0 alone. The other
-// ranks throw the same kind of error, so every rank maps it to the same exit code.
-template <class Action>
-void on_rank0_collectively(MPI_Comm comm, const std::filesystem::path& path, Action&& action) {
-  enum Outcome : int { kOk, kInputError, kOtherError };
-  std::exception_ptr error;
-  int outcome = kOk;
-  if (mpi_rank(comm) == 0) {
-    try {
-      action();
-    } catch (const InputError&) {
-      error = std::current_exception();
-      outcome = kInputError;
-    } catch (...) {
-      error = std::current_exception();
-      outcome = kOtherError;
-    }
-  }
-  MPI_Bcast(&outcome, 1, MPI_INT, 0, comm);
-  if (error) std::rethrow_exception(error);
-  const std::string message = fmt::format("'{}': setting up the series failed on rank 0", path.string());
-  if (outcome == kInputError) throw InputError(message);
-  if (outcome == kOtherError) throw std::runtime_error(message);
 }
 
 /// The complete rows of the series at `path` with time <= t_resume, as text.
@@ -106,12 +83,14 @@ CsvSeries::CsvSeries(MPI_Comm comm, std::filesystem::path path, std::vector<std:
 
 CsvSeries::CsvSeries(MPI_Comm comm, std::filesystem::path path, std::vector<std::string> columns,
                      const std::string& rows)
-    : path_(std::move(path)), columns_(std::move(columns)) {
+    : comm_(comm), path_(std::move(path)), columns_(std::move(columns)) {
   const std::string header = header_of(columns_);
-  on_rank0_collectively(comm, path_, [&] {
+  run_collectively(comm, [&] {
+    if (mpi_rank(comm) != 0) return;
     write_file_atomic(path_, header + rows);
     out_.open(path_, std::ios::binary | std::ios::app);
-    if (!out_) throw std::runtime_error(fmt::format("cannot open '{}' for appending", path_.string()));
+    if (!out_)
+      throw OutputError(fmt::format("cannot open '{}' for appending: {}", path_.string(), std::strerror(errno)));
   });
 }
 
@@ -119,7 +98,9 @@ CsvSeries CsvSeries::resume(MPI_Comm comm, std::filesystem::path path, std::vect
                             double t_resume) {
   const std::string header = header_of(columns);
   std::string rows;
-  on_rank0_collectively(comm, path, [&] { rows = rows_up_to(path, header, t_resume); });
+  run_collectively(comm, [&] {
+    if (mpi_rank(comm) == 0) rows = rows_up_to(path, header, t_resume);
+  });
   return CsvSeries(comm, std::move(path), std::move(columns), rows);
 }
 
@@ -127,17 +108,26 @@ void CsvSeries::append(double time, const std::vector<double>& values) {
   if (values.size() != columns_.size())
     throw std::invalid_argument(
         fmt::format("'{}': row of {} values for {} columns", path_.string(), values.size(), columns_.size()));
-  if (!out_.is_open()) return;  // not rank 0
-  fmt::memory_buffer row;
-  append_number(row, time);
-  for (const double v : values) {
-    row.push_back(',');
-    append_number(row, v);
-  }
-  row.push_back('\n');
-  out_.write(row.data(), static_cast<std::streamsize>(row.size()));
-  out_.flush();
-  if (!out_) throw std::runtime_error(fmt::format("writing '{}' failed (disk full or I/O error)", path_.string()));
+  run_collectively(comm_, [&] {
+    if (!out_.is_open()) return;  // not rank 0
+    fmt::memory_buffer row;
+    append_number(row, time);
+    for (const double v : values) {
+      row.push_back(',');
+      append_number(row, v);
+    }
+    row.push_back('\n');
+    const std::streamoff before = out_.tellp();
+    out_.write(row.data(), static_cast<std::streamsize>(row.size()));
+    out_.flush();
+    if (out_) return;
+    // Take a partly written row back off, so the series holds complete rows only.
+    const std::string reason = std::strerror(errno);
+    out_.close();
+    std::error_code ec;
+    std::filesystem::resize_file(path_, std::uintmax_t(before), ec);
+    throw OutputError(fmt::format("writing '{}' failed: {}", path_.string(), reason));
+  });
 }
 
 }  // namespace hibmpm

@@ -30,8 +30,9 @@ class CsvSeries {
 
   /// Appends the row (time, values...): shortest round-trip decimal form,
   /// non-finite values as nan, inf, -inf. Throws std::invalid_argument on every
-  /// rank if values.size() != columns().size(); I/O errors throw on rank 0 only
-  /// (no per-row synchronisation).
+  /// rank if values.size() != columns().size(); an I/O error on rank 0 (disk
+  /// full) takes the partial row back off and throws OutputError on every rank
+  /// (one small reduction per row). Collective.
   void append(double time, const std::vector<double>& values);
 
   const std::vector<std::string>& columns() const { return columns_; }
@@ -41,6 +42,7 @@ class CsvSeries {
   /// Validates the columns; on rank 0 replaces the file by `header` + `rows` and opens it for appending.
   CsvSeries(MPI_Comm comm, std::filesystem::path path, std::vector<std::string> columns, const std::string& rows);
 
+  MPI_Comm comm_;
   std::filesystem::path path_;
   std::vector<std::string> columns_;
   std::ofstream out_;  // open on rank 0 only

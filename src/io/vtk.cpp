@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "util/atomic_file.hpp"
+#include "util/collective.hpp"
 
 namespace hibmpm {
 
@@ -102,22 +103,6 @@ void write_vtk_file(const std::filesystem::path& path, std::string_view type, st
   file.commit();
 }
 
-// Runs `action` and throws on every rank if it failed on any, so that one
-// rank's I/O error cannot leave the others waiting in a later collective.
-void run_collectively(MPI_Comm comm, const std::function<void()>& action, std::string_view what) {
-  std::exception_ptr error;
-  try {
-    action();
-  } catch (...) {
-    error = std::current_exception();
-  }
-  const int failed = error ? 1 : 0;
-  int any_failed = 0;
-  MPI_Allreduce(&failed, &any_failed, 1, MPI_INT, MPI_MAX, comm);
-  if (error) std::rethrow_exception(error);
-  if (any_failed) throw std::runtime_error(fmt::format("{} failed on another rank", what));
-}
-
 /// VTK extent "i0 i1 j0 j1 k0 k1": inclusive node ranges.
 std::string extent_of(const Box& b) {
   return fmt::format("{} {} {} {} {} {}", b.lo[0], b.hi[0] - 1, b.lo[1], b.hi[1] - 1, b.lo[2], b.hi[2] - 1);
@@ -187,12 +172,9 @@ StructuredWriter::StructuredWriter(const Grid& grid, std::filesystem::path dir, 
   for (std::size_t r = 0; r < all.size(); r += kInts)
     pieces_.push_back({{all[r], all[r + 1], all[r + 2]}, {all[r + 3], all[r + 4], all[r + 5]}});
 
-  run_collectively(
-      comm,
-      [&] {
-        if (rank == 0) std::filesystem::create_directories(dir_);
-      },
-      "creating the output directory");
+  run_collectively(comm, [&] {
+    if (rank == 0) std::filesystem::create_directories(dir_);
+  });
 }
 
 std::vector<StructuredWriter::Array> StructuredWriter::arrays_of(const ScalarFields& scalars,
@@ -224,17 +206,13 @@ std::filesystem::path StructuredWriter::write(int step, const ScalarFields& scal
   const std::string prefix = fmt::format("{}_{:06d}", stem_, step);
   const MPI_Comm comm = grid_.comm();
   const int rank = mpi_rank(comm);
-  run_collectively(
-      comm, [&] { write_piece(dir_ / piece_file(prefix, rank), arrays); }, "writing a .vts piece");
+  run_collectively(comm, [&] { write_piece(dir_ / piece_file(prefix, rank), arrays); });
   // The index goes last, so an interruption leaves pieces without an index,
   // never an index naming missing pieces.
   const std::filesystem::path index = dir_ / (prefix + ".pvts");
-  run_collectively(
-      comm,
-      [&] {
-        if (rank == 0) write_index(index, prefix, arrays);
-      },
-      "writing the .pvts index");
+  run_collectively(comm, [&] {
+    if (rank == 0) write_index(index, prefix, arrays);
+  });
   return index;
 }
 

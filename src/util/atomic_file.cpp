@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
+
+#include "util/errors.hpp"
 
 namespace hibmpm {
 
@@ -12,7 +16,7 @@ AtomicFile::AtomicFile(std::filesystem::path target, bool binary)
       temp_(target_.parent_path() /
             fmt::format(".{}.tmp{}", target_.filename().string(), static_cast<long>(::getpid()))) {
   out_.open(temp_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-  if (!out_) throw std::runtime_error(fmt::format("cannot open '{}' for writing", temp_.string()));
+  if (!out_) throw OutputError(fmt::format("cannot open '{}' for writing: {}", temp_.string(), std::strerror(errno)));
 }
 
 AtomicFile::~AtomicFile() {
@@ -25,13 +29,17 @@ AtomicFile::~AtomicFile() {
 
 void AtomicFile::commit() {
   out_.flush();
-  const bool ok = static_cast<bool>(out_);
+  bool ok = static_cast<bool>(out_);
+  const int flush_errno = errno;
   out_.close();
-  if (!ok || out_.fail())
-    throw std::runtime_error(fmt::format("writing '{}' failed (disk full or I/O error)", target_.string()));
+  ok = ok && !out_.fail();
+  if (!ok)
+    throw OutputError(
+        fmt::format("writing '{}' failed: {}", target_.string(), std::strerror(flush_errno ? flush_errno : errno)));
   std::error_code ec;
   std::filesystem::rename(temp_, target_, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", temp_.string(), target_.string(), ec.message()));
+  if (ec)
+    throw OutputError(fmt::format("cannot rename '{}' to '{}': {}", temp_.string(), target_.string(), ec.message()));
   committed_ = true;
 }
 

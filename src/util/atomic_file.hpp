@@ -15,7 +15,7 @@ class AtomicFile {
   ~AtomicFile();  // removes the temporary file if commit() was not reached
 
   std::ofstream& stream() { return out_; }
-  /// Flushes, checks the stream and renames; throws std::runtime_error on any failure.
+  /// Flushes, checks the stream and renames; throws OutputError (file and reason) on any failure.
   void commit();
 
  private:

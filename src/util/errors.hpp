@@ -14,6 +14,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An output file that could not be written (disk full, permissions, I/O error): exit 2 like
+/// bad input, with the file and the system's reason in the message.
+class OutputError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A numerical failure detected at run time: NaN/Inf, residual blow-up (exit 3).
 class NumericalError : public std::runtime_error {
  public:

@@ -51,27 +51,30 @@ NodePtr constant(double v) {
   return n;
 }
 
-struct Function1 {
+// f1 for one argument, f2 for two.
+struct Function {
   const char* name;
-  double (*f)(double);
+  double (*f1)(double);
+  double (*f2)(double, double);
 };
-const Function1 kFunctions1[] = {
-    {"sin", [](double x) { return std::sin(x); }},   {"cos", [](double x) { return std::cos(x); }},
-    {"tan", [](double x) { return std::tan(x); }},   {"asin", [](double x) { return std::asin(x); }},
-    {"acos", [](double x) { return std::acos(x); }}, {"atan", [](double x) { return std::atan(x); }},
-    {"exp", [](double x) { return std::exp(x); }},   {"log", [](double x) { return std::log(x); }},
-    {"sqrt", [](double x) { return std::sqrt(x); }}, {"abs", [](double x) { return std::fabs(x); }},
-    {"tanh", [](double x) { return std::tanh(x); }}, {"sinh", [](double x) { return std::sinh(x); }},
-    {"cosh", [](double x) { return std::cosh(x); }}, {"floor", [](double x) { return std::floor(x); }},
-};
-struct Function2 {
-  const char* name;
-  double (*f)(double, double);
-};
-const Function2 kFunctions2[] = {
-    {"min", [](double x, double y) { return std::fmin(x, y); }},
-    {"max", [](double x, double y) { return std::fmax(x, y); }},
-    {"atan2", [](double x, double y) { return std::atan2(x, y); }},
+const Function kFunctions[] = {
+    {"sin", [](double x) { return std::sin(x); }, nullptr},
+    {"cos", [](double x) { return std::cos(x); }, nullptr},
+    {"tan", [](double x) { return std::tan(x); }, nullptr},
+    {"asin", [](double x) { return std::asin(x); }, nullptr},
+    {"acos", [](double x) { return std::acos(x); }, nullptr},
+    {"atan", [](double x) { return std::atan(x); }, nullptr},
+    {"exp", [](double x) { return std::exp(x); }, nullptr},
+    {"log", [](double x) { return std::log(x); }, nullptr},
+    {"sqrt", [](double x) { return std::sqrt(x); }, nullptr},
+    {"abs", [](double x) { return std::fabs(x); }, nullptr},
+    {"tanh", [](double x) { return std::tanh(x); }, nullptr},
+    {"sinh", [](double x) { return std::sinh(x); }, nullptr},
+    {"cosh", [](double x) { return std::cosh(x); }, nullptr},
+    {"floor", [](double x) { return std::floor(x); }, nullptr},
+    {"min", nullptr, [](double x, double y) { return std::fmin(x, y); }},
+    {"max", nullptr, [](double x, double y) { return std::fmax(x, y); }},
+    {"atan2", nullptr, [](double x, double y) { return std::atan2(x, y); }},
 };
 
 class Parser {
@@ -157,25 +160,18 @@ class Parser {
     if (name == "t") return make(Op::variable);
     if (name == "pi") return constant(std::numbers::pi);
     if (name == "e") return constant(std::numbers::e);
-    for (const auto& f : kFunctions1)
+    for (const auto& f : kFunctions)
       if (name == f.name) {
         expect('(');
         auto n = std::make_shared<Expression::Node>();
-        n->op = Op::call1;
-        n->f1 = f.f;
+        n->op = f.f1 ? Op::call1 : Op::call2;
+        n->f1 = f.f1;
+        n->f2 = f.f2;
         n->a = expr();
-        expect(')');
-        return n;
-      }
-    for (const auto& f : kFunctions2)
-      if (name == f.name) {
-        expect('(');
-        auto n = std::make_shared<Expression::Node>();
-        n->op = Op::call2;
-        n->f2 = f.f;
-        n->a = expr();
-        expect(',');
-        n->b = expr();
+        if (f.f2) {
+          expect(',');
+          n->b = expr();
+        }
         expect(')');
         return n;
       }

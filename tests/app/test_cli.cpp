@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -60,6 +61,21 @@ int count_lines(const fs::path& p) {
 const std::string kShortChannel =
     "--set grid.nodes=[4,4,17] --set time.max_steps=6 --set output.field_every=3 --set output.checkpoint_every=2 "
     "--set solver.max_pseudo_iterations=60";
+
+// Runs `run_args` (case and options) to 3 steps in `part`, resumes it to 6 steps, and expects
+// the state to equal `full`'s (the same run to 6 steps without a stop) bit for bit.
+void expect_resume_matches(const std::string& run_args, const fs::path& full, const fs::path& part) {
+  Result r = run("run " + run_args + " --quiet --out " + part.string() + " --set time.max_steps=3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("run --resume " + part.string() + " --quiet --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto a = hibmpm::read_checkpoint(full / "checkpoint.bin");
+  const auto b = hibmpm::read_checkpoint(part / "checkpoint.bin");
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.time, b.time);
+  for (const char* name : {"q.p", "q.u", "q.v", "q.w", "qnm1.u"})
+    EXPECT_EQ(a.array(name, full), b.array(name, part)) << name;
+}
 
 }  // namespace
 
@@ -152,16 +168,7 @@ TEST(Cli, RunWritesFieldsSeriesSummaryAndResumesBitIdentically) {
   EXPECT_EQ(count_lines(full / "series.csv"), 1 + 6);
 
   // Stop after 3 steps, then resume to 6: the state must equal the uninterrupted run bit for bit.
-  r = run("run " + c + " --quiet --out " + part.string() + " " + kShortChannel + " --set time.max_steps=3");
-  ASSERT_EQ(r.code, 0) << r.output;
-  r = run("run --resume " + part.string() + " --quiet --set time.max_steps=6");
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto a = hibmpm::read_checkpoint(full / "checkpoint.bin");
-  const auto b = hibmpm::read_checkpoint(part / "checkpoint.bin");
-  EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.time, b.time);
-  for (const char* name : {"q.p", "q.u", "q.v", "q.w", "qnm1.u"})
-    EXPECT_EQ(a.array(name, full), b.array(name, part)) << name;
+  expect_resume_matches(c + " " + kShortChannel, full, part);
   EXPECT_EQ(count_lines(part / "series.csv"), 1 + 6);
 }
 
@@ -340,11 +347,11 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
   fs::remove_all(full);
   fs::remove_all(part);
   const std::string c = shipped("oscillating_sphere.toml").string();
-  const std::string opts = " --quiet " + kCoarseSphere +
+  const std::string opts = " " + kCoarseSphere +
                            " --set grid.nodes=[25,21,21] --set grid.stretch_strength=[4.0,4.0,4.0]"
                            " --set output.field_every=3 --set output.checkpoint_every=3"
                            " --set solver.max_pseudo_iterations=40";
-  Result r = run("run " + c + " --out " + full.string() + opts + " --set time.max_steps=6");
+  Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto t = csv_column(full / "series.csv", "time"), x = csv_column(full / "series.csv", "sphere.x");
   const auto vx = csv_column(full / "series.csv", "sphere.vx");
@@ -357,15 +364,7 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
   EXPECT_TRUE(fs::exists(full / "surfaces/sphere_000006.vtp"));
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
 
-  r = run("run " + c + " --out " + part.string() + opts + " --set time.max_steps=3");
-  ASSERT_EQ(r.code, 0) << r.output;
-  r = run("run --resume " + part.string() + " --quiet --set time.max_steps=6");
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto a = hibmpm::read_checkpoint(full / "checkpoint.bin");
-  const auto b = hibmpm::read_checkpoint(part / "checkpoint.bin");
-  EXPECT_EQ(a.step, b.step);
-  for (const char* name : {"q.p", "q.u", "q.v", "q.w", "qnm1.u"})
-    EXPECT_EQ(a.array(name, full), b.array(name, part)) << name;
+  expect_resume_matches(c + opts, full, part);
   EXPECT_EQ(csv_column(part / "series.csv", "sphere.fx"), csv_column(full / "series.csv", "sphere.fx"));
 }
 
@@ -407,4 +406,60 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
     }
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+}
+
+// Disk full: the output folder on a 512 KiB tmpfs that the run fills. The run stops with
+// exit 2 naming the file and the system's reason, on 1 and on 2 ranks (no rank left waiting),
+// and what it leaves is complete: series.csv has whole rows only, every dataset fields.pvd
+// lists exists, the checkpoint (if one was written) reads back with a valid checksum.
+// Mounting needs root; without it the test is skipped.
+TEST(Cli, DiskFullExits2NamingTheFileAndLeavesCompleteFiles) {
+  const fs::path mnt = scratch() / "full";
+  fs::create_directories(mnt);
+  if (std::system(("mount -t tmpfs -o size=512k tmpfs " + mnt.string() + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  for (const char* ranks : {"1", "2"}) {
+    const fs::path out = mnt / (std::string("run") + ranks);
+    const std::string cmd = std::string(HIBMPM_MPIEXEC) + " --oversubscribe -np " + ranks + " " + HIBMPM_EXE + " run " +
+                            shipped("channel.toml").string() + " --quiet --out " + out.string() +
+                            " --set grid.nodes=[4,4,17] --set output.field_every=1 --set output.checkpoint_every=1 "
+                            "--set solver.max_pseudo_iterations=20 --set time.max_steps=400 2>&1";
+    Result r{-1, {}};
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+    const int status = pclose(p);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    EXPECT_EQ(r.code, 2) << ranks << " rank(s)\n" << r.output;
+    EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(out.string()), std::string::npos) << r.output;  // names the file
+    // Whole rows only.
+    std::ifstream csv(out / "series.csv");
+    std::string line;
+    std::getline(csv, line);
+    const auto fields = std::count(line.begin(), line.end(), ',');
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << "row " << rows << ": " << line;
+      ++rows;
+    }
+    EXPECT_GT(rows, 0);
+    // Every dataset the collection lists is there.
+    const std::string pvd = slurp(out / "fields.pvd");
+    std::size_t at = 0;
+    int listed = 0;
+    while ((at = pvd.find("file=\"", at)) != std::string::npos) {
+      at += 6;
+      const std::string f = pvd.substr(at, pvd.find('"', at) - at);
+      EXPECT_TRUE(fs::exists(out / f)) << f;
+      ++listed;
+    }
+    EXPECT_GT(listed, 0);
+    if (fs::exists(out / "checkpoint.bin")) {
+      EXPECT_NO_THROW(hibmpm::read_checkpoint(out / "checkpoint.bin"));
+    }
+    fs::remove_all(out);
+  }
+  EXPECT_EQ(std::system(("umount " + mnt.string()).c_str()), 0);
 }

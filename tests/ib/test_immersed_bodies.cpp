@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fluid/residual.hpp"
+#include "fluid/verification.hpp"
 #include "grid/generators.hpp"
 #include "grid/metrics.hpp"
 #include "grid/petsc.hpp"
@@ -150,6 +151,39 @@ TEST(ImmersedBodies, VolumeFluxCorrectionBalancesTheIbFaces) {
   EXPECT_GT(enclosed, 0.3);
   EXPECT_NEAR(phi, -enclosed, 1e-12);
   EXPECT_NEAR(sum_rp, -prm.beta * phi, 1e-11);
+}
+
+// NUMERICS §2.11 discrete momentum balance: a fixed sphere in a triply periodic box, the fluid
+// driven by a body force f along x, solved to steady state. Nothing leaves a periodic box, so
+// the force on the sphere must equal f times the dual volume of the fluid nodes, to the
+// solver's convergence. The surface-probe integral is only reported beside it.
+TEST(ImmersedBodies, MomentumBalanceForceEqualsTheDrivingForceInAPeriodicBox) {
+  const int n = 17;
+  const GridRecipe r = cartesian_grid({n - 1, n - 1, n - 1}, Vec3(-1, -1, -1), Vec3(1, 1, 1), {true, true, true});
+  FluidParams p = verification::steady_viscous_params(2.0, 1e-11);
+  p.body_force = Vec3(0.5, 0.0, 0.0);
+  verification::FlowCase c = verification::make_flow_case(
+      PETSC_COMM_WORLD, r, p, BoundaryConditions::all(r.layout.periodic, BoundaryKind::periodic));
+  std::vector<PrescribedMotion> rest(1);
+  ImmersedBodiesOptions opt;
+  opt.search_radius = 2.0 * 2.0 / (n - 1);
+  opt.reconstruction.profile = ReconstructionOptions::Profile::quadratic;
+  opt.reconstruction.require_all_fluid = false;
+  ImmersedBodies ib(*c.grid, {icosphere(8, 0.4, Vec3(0.01, -0.02, 0.015))}, rest, opt);
+  ib.update(*c.solver, 0.0);
+  verification::set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
+  const StepReport rep = c.solver->solve_steady(4000, 1e-10);
+  ASSERT_TRUE(rep.converged || rep.residual < 1e-9) << rep.residual;
+  double fluid_volume = 0.0;
+  for_each(c.grid->owned(), [&](int i, int j, int k) {
+    if (c.solver->flags()(i, j, k) == NodeKind::fluid) fluid_volume += c.metrics->volume(i, j, k);
+  });
+  MPI_Allreduce(MPI_IN_PLACE, &fluid_volume, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  const Vec3 f = ib.momentum_forces(*c.solver, 0.0)[0];
+  const double expect = p.body_force[0] * fluid_volume;
+  EXPECT_NEAR(f[0] / expect, 1.0, 1e-6) << "surface probes: " << ib.traction(*c.solver, 0).force[0] / expect;
+  EXPECT_NEAR(f[1] / expect, 0.0, 1e-6);
+  EXPECT_NEAR(f[2] / expect, 0.0, 1e-6);
 }
 
 }  // namespace
