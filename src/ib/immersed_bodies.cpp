@@ -56,6 +56,12 @@ RigidMotion PrescribedMotion::motion(double t) const {
   m.center = center(t);
   m.velocity = velocity_at(t);
   m.angular_velocity = angular_velocity_at(t);
+  // The IB pressure condition needs the acceleration: central differences of the time functions.
+  if (velocity_of_t || angular_velocity_of_t) {
+    const double eps = 1e-4 * panel;
+    m.acceleration = (velocity_at(t + eps) - velocity_at(t - eps)) / (2.0 * eps);
+    m.angular_acceleration = (angular_velocity_at(t + eps) - angular_velocity_at(t - eps)) / (2.0 * eps);
+  }
   return m;
 }
 

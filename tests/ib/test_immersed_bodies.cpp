@@ -52,6 +52,8 @@ TEST(PrescribedMotion, TimeFunctionsIntegrateToTheExactPlacement) {
     const RigidMotion rm = m.motion(t);
     EXPECT_EQ(rm.velocity, Vec3(std::sin(t), 0.0, 0.0));
     EXPECT_EQ(rm.angular_velocity, Vec3(0.0, 0.0, t));
+    EXPECT_NEAR((rm.acceleration - Vec3(std::cos(t), 0.0, 0.0)).norm(), 0.0, 1e-7) << t;
+    EXPECT_NEAR((rm.angular_acceleration - Vec3(0.0, 0.0, 1.0)).norm(), 0.0, 1e-7) << t;
   }
 }
 
