@@ -117,7 +117,10 @@ void CsvSeries::append(double time, const std::vector<double>& values) {
       append_number(row, v);
     }
     row.push_back('\n');
-    const std::streamoff before = out_.tellp();
+    // The size before the row (every row is flushed, so the file's size is exact; tellp of an
+    // append stream is not the end before its first write).
+    std::error_code size_error;
+    const std::uintmax_t before = std::filesystem::file_size(path_, size_error);
     out_.write(row.data(), static_cast<std::streamsize>(row.size()));
     out_.flush();
     if (out_) return;
@@ -125,7 +128,7 @@ void CsvSeries::append(double time, const std::vector<double>& values) {
     const std::string reason = std::strerror(errno);
     out_.close();
     std::error_code ec;
-    std::filesystem::resize_file(path_, std::uintmax_t(before), ec);
+    if (!size_error) std::filesystem::resize_file(path_, before, ec);
     throw OutputError(fmt::format("writing '{}' failed: {}", path_.string(), reason));
   });
 }
