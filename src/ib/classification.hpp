@@ -81,6 +81,12 @@ class IbClassifier {
   /// boundary nodes keep their kind) and exchanges them. Collective. Rebuilds the spatial
   /// index, so call it again after the surfaces move or deform.
   Result classify(const std::vector<SurfaceMesh>& bodies, NodeFlags& flags, const ClassifyOptions& opt = {});
+  /// Makes the next classify() a repeat of the last one within the same physical step (a
+  /// coupling sub-iteration): its fresh and dead nodes are judged against the sides before the
+  /// last call, not after it.
+  void repeat_last() {
+    if (!was_inside_.empty()) inside_ = was_inside_;
+  }
 
   /// Whether ghosted node (i,j,k) lies inside a body (after classify(); ghosts as their owners
   /// decided, ghosts beyond non-periodic faces outside).

@@ -90,12 +90,28 @@ ImmersedBodies::ImmersedBodies(const Grid& grid, std::vector<SurfaceMesh> at_res
     throw std::invalid_argument("ImmersedBodies: one prescribed motion per body");
   surfaces_.resize(at_rest_.size());
   motions_.resize(at_rest_.size());
+  driven_.assign(at_rest_.size(), false);
+}
+
+void ImmersedBodies::drive(int body, const SurfaceMesh& surface, const RigidMotion& motion) {
+  if (surface.triangles.size() != at_rest_.at(body).triangles.size() ||
+      surface.vertices.size() != at_rest_[body].vertices.size())
+    throw std::invalid_argument("ImmersedBodies::drive: the surface must keep its connectivity");
+  driven_[body] = true;
+  surfaces_[body] = surface;
+  motions_[body] = motion;
+}
+
+void ImmersedBodies::update_again(FluidSolver& solver, double t) {
+  classifier_.repeat_last();
+  update(solver, t);
 }
 
 void ImmersedBodies::update(FluidSolver& solver, double t) {
   const auto t0 = std::chrono::steady_clock::now();
   time_ = t;
   for (std::size_t b = 0; b < at_rest_.size(); ++b) {
+    if (driven_[b]) continue;
     prescribed_[b].place(at_rest_[b], t, surfaces_[b]);
     motions_[b] = prescribed_[b].motion(t);
   }

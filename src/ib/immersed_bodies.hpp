@@ -78,6 +78,12 @@ class ImmersedBodies {
   /// and installs it as the solver's immersed-boundary hook. Call before the physical step
   /// that ends at t (and once at the start). Collective.
   void update(FluidSolver& solver, double t);
+  /// The same for a sub-iteration of the physical step the last update() began (strong FSI
+  /// coupling): fresh nodes are judged against the classification before that step.
+  void update_again(FluidSolver& solver, double t);
+  /// Hands body b's placement to the caller (the FSI coupling integrates its motion): from now
+  /// on update() installs `surface` and `motion` for it instead of its prescribed motion.
+  void drive(int body, const SurfaceMesh& surface, const RigidMotion& motion);
   int count() const { return static_cast<int>(at_rest_.size()); }
   double time() const { return time_; }
   const std::vector<SurfaceMesh>& surfaces() const { return surfaces_; }
@@ -101,6 +107,7 @@ class ImmersedBodies {
   std::vector<SurfaceMesh> at_rest_, surfaces_;
   std::vector<PrescribedMotion> prescribed_;
   std::vector<RigidMotion> motions_;
+  std::vector<bool> driven_;
   ImmersedBodiesOptions opt_;
   IbClassifier classifier_;
   std::shared_ptr<IbReconstruction> recon_;

@@ -68,7 +68,7 @@ Wrench resultant(const std::vector<Vec3>& x, const std::vector<Vec3>& f, const V
   return w;
 }
 
-RigidBody::RigidBody(const SurfaceMesh& surface, const MassProperties& props, RigidMotion motion)
+RigidBody::RigidBody(const SurfaceMesh& surface, const MassProperties& props, RigidBodyMotion motion)
     : tris_(surface.triangles), m_(props.mass), Ib_(props.inertia), motion_(motion), xc_(props.centre) {
   if (!(m_ > 0.0)) throw std::invalid_argument("RigidBody: mass must be positive");
   Ib_inv_ = Ib_.inverse();
@@ -101,8 +101,8 @@ void RigidBody::step(double dt, const std::vector<Vec3>& node_forces) {
 
 void RigidBody::step(double dt, const Wrench& external) {
   t_ += dt;
-  if (motion_ == RigidMotion::fixed) return;
-  if (motion_ == RigidMotion::prescribed) {
+  if (motion_ == RigidBodyMotion::fixed) return;
+  if (motion_ == RigidBodyMotion::prescribed) {
     Vec3 v = vc_, omega = angular_velocity();
     if (prescription_) prescription_(t_, v, omega);
     const Vec3 omega_old = angular_velocity();

@@ -44,7 +44,7 @@ struct Wrench {
 };
 Wrench resultant(const std::vector<Vec3>& x, const std::vector<Vec3>& f, const Vec3& about);
 
-enum class RigidMotion { free, fixed, prescribed };
+enum class RigidBodyMotion { free, fixed, prescribed };
 
 class RigidBody {
  public:
@@ -52,7 +52,7 @@ class RigidBody {
   using Prescription = std::function<void(double t, Vec3& v, Vec3& omega)>;
 
   /// The surface in its initial position; the body frame is the world frame at t = 0.
-  RigidBody(const SurfaceMesh& surface, const MassProperties& props, RigidMotion motion = RigidMotion::free);
+  RigidBody(const SurfaceMesh& surface, const MassProperties& props, RigidBodyMotion motion = RigidBodyMotion::free);
 
   void set_velocity(const Vec3& v, const Vec3& omega);
   void set_prescription(Prescription p) { prescription_ = std::move(p); }
@@ -74,7 +74,7 @@ class RigidBody {
   Mat3 inertia() const;
   double mass() const { return m_; }
   double kinetic_energy() const;
-  RigidMotion motion() const { return motion_; }
+  RigidBodyMotion motion() const { return motion_; }
 
   /// Current surface node positions x_c + R r_b and velocities v_c + omega x (x - x_c).
   std::vector<Vec3> node_positions() const;
@@ -89,7 +89,7 @@ class RigidBody {
   std::vector<Tri> tris_;
   double m_ = 0.0;
   Mat3 Ib_ = Mat3::Identity(), Ib_inv_ = Mat3::Identity();
-  RigidMotion motion_;
+  RigidBodyMotion motion_;
   Prescription prescription_;
   Vec3 gravity_ = Vec3::Zero();
   double t_ = 0.0;

@@ -141,14 +141,14 @@ TEST(RigidBody, AsymmetricBodyConservation) {
 TEST(RigidBody, FixedAndPrescribedMotion) {
   const SurfaceMesh s = icosphere(4, 0.5);
   const std::vector<Vec3> push(s.vertices.size(), Vec3(1, 2, 3));
-  RigidBody fixed(s, solid_mass_properties(s, 1.0), RigidMotion::fixed);
+  RigidBody fixed(s, solid_mass_properties(s, 1.0), RigidBodyMotion::fixed);
   fixed.set_gravity(Vec3(0, 0, -10));
   for (int n = 0; n < 10; ++n) fixed.step(0.1, push);
   EXPECT_EQ(fixed.centre(), solid_mass_properties(s, 1.0).centre);
   EXPECT_EQ(fixed.node_positions()[7], s.vertices[7]);
 
   // Oscillating translation v = (sin t, 0, 0) and a constant spin about z.
-  RigidBody moving(s, solid_mass_properties(s, 1.0), RigidMotion::prescribed);
+  RigidBody moving(s, solid_mass_properties(s, 1.0), RigidBodyMotion::prescribed);
   moving.set_prescription([](double t, Vec3& v, Vec3& w) {
     v = Vec3(std::sin(t), 0, 0);
     w = Vec3(0, 0, 2.0);

@@ -1,0 +1,175 @@
+#include "coupling/fsi.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "fluid/state.hpp"
+
+namespace hibmpm {
+
+double AitkenRelaxation::factor(const std::vector<double>& r) {
+  if (!previous_.empty()) {
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double dr = r[i] - previous_[i];
+      num += previous_[i] * dr;
+      den += dr * dr;
+    }
+    if (den > 0.0) omega_ = -omega_ * num / den;
+  }
+  previous_ = r;
+  return omega_;
+}
+
+RigidBodyCoupling::RigidBodyCoupling(ImmersedBodies& ib, std::vector<FreeRigidBody> bodies, const Vec3& gravity,
+                                     const CouplingOptions& opt)
+    : ib_(ib),
+      bodies_(std::move(bodies)),
+      wrench_(bodies_.size()),
+      gravity_(gravity),
+      opt_(opt),
+      aitken_(opt.initial_relaxation) {
+  for (FreeRigidBody& b : bodies_) {
+    if (b.ib_index < 0 || b.ib_index >= ib_.count())
+      throw std::invalid_argument("RigidBodyCoupling: body index outside the immersed bodies");
+    b.body.set_gravity((1.0 - b.fluid_mass / b.body.mass()) * gravity_);
+  }
+  if (!(opt_.tolerance > 0.0) || opt_.max_iterations < 1)
+    throw std::invalid_argument("RigidBodyCoupling: tolerance > 0 and max_iterations >= 1 needed");
+}
+
+std::vector<double> RigidBodyCoupling::stacked(const std::vector<Wrench>& w) const {
+  std::vector<double> x;
+  x.reserve(6 * w.size());
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    for (int d = 0; d < 3; ++d) x.push_back(w[k].force[d]);
+    for (int d = 0; d < 3; ++d) x.push_back(w[k].torque[d] / bodies_[k].size);
+  }
+  return x;
+}
+
+std::vector<RigidBody> RigidBodyCoupling::advance(const std::vector<double>& w, double dt) const {
+  std::vector<RigidBody> moved;
+  moved.reserve(bodies_.size());
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    moved.push_back(bodies_[k].body);
+    Wrench e;
+    e.force = Vec3(w[6 * k], w[6 * k + 1], w[6 * k + 2]);
+    e.torque = bodies_[k].size * Vec3(w[6 * k + 3], w[6 * k + 4], w[6 * k + 5]);
+    moved.back().step(dt, e);
+  }
+  return moved;
+}
+
+// The IB pressure condition takes the body's acceleration over the step.
+void RigidBodyCoupling::place(const std::vector<RigidBody>& moved, double dt) {
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const RigidBody& now = moved[k];
+    const RigidBody& before = bodies_[k].body;
+    RigidMotion m;
+    m.center = now.centre();
+    m.velocity = now.velocity();
+    m.angular_velocity = now.angular_velocity();
+    if (dt > 0.0) {
+      m.acceleration = (now.velocity() - before.velocity()) / dt;
+      m.angular_acceleration = (now.angular_velocity() - before.angular_velocity()) / dt;
+    }
+    ib_.drive(bodies_[k].ib_index, SurfaceMesh{now.node_positions(), now.triangles()}, m);
+  }
+}
+
+void RigidBodyCoupling::place_bodies() {
+  std::vector<RigidBody> now;
+  for (const FreeRigidBody& b : bodies_) now.push_back(b.body);
+  place(now, 0.0);
+}
+
+std::vector<double> RigidBodyCoupling::fluid_wrenches(const FluidSolver& solver, double dt) {
+  const std::vector<Vec3> f = ib_.momentum_forces(solver, dt);
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    wrench_[k].force = f.at(bodies_[k].ib_index);
+    wrench_[k].torque = ib_.traction(solver, bodies_[k].ib_index).torque;
+  }
+  return stacked(wrench_);
+}
+
+double RigidBodyCoupling::weight_scale() const {
+  double s = 0.0;
+  for (const FreeRigidBody& b : bodies_) s = std::max(s, (b.body.mass() - b.fluid_mass) * gravity_.norm());
+  return s;
+}
+
+namespace {
+double norm(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += v * v;
+  return std::sqrt(s);
+}
+}  // namespace
+
+CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
+  CouplingReport rep;
+  const double t1 = solver.time() + dt;
+  std::vector<double> w = stacked(wrench_);
+  if (opt_.scheme == CouplingScheme::explicit_staggered) {
+    const std::vector<RigidBody> moved = advance(w, dt);
+    place(moved, dt);
+    ib_.update(solver, t1);
+    rep.fluid = solver.step(dt);
+    rep.iterations = 1;
+    fluid_wrenches(solver, dt);
+    for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = moved[k];
+    return rep;
+  }
+  // Level n and n-1 of the fluid, to restart every sub-iteration from (the last iterate is
+  // kept as the initial guess of the next: it is closer than the extrapolation from n).
+  const Grid& grid = solver.grid();
+  FlowState qn(grid, "fsi_n_"), qnm1(grid, "fsi_nm1_"), guess(grid, "fsi_guess_");
+  qn.copy_from(solver.level_n());
+  qnm1.copy_from(solver.level_nm1());
+  const FluidHistory history = solver.history();
+  const double t0 = solver.time();
+  const int steps0 = solver.step_count();
+  const bool extrapolate = solver.params().extrapolate_guess;
+  aitken_.restart();
+  std::vector<RigidBody> moved;
+  for (int k = 0; k < opt_.max_iterations; ++k) {
+    moved = advance(w, dt);
+    place(moved, dt);
+    if (k == 0) {
+      ib_.update(solver, t1);
+    } else {
+      guess.copy_from(solver.state());
+      solver.restore(guess, qn, qnm1, history, t0, steps0);
+      solver.params().extrapolate_guess = false;
+      ib_.update_again(solver, t1);
+    }
+    try {
+      rep.fluid = solver.step(dt);
+    } catch (...) {
+      solver.params().extrapolate_guess = extrapolate;
+      throw;
+    }
+    solver.params().extrapolate_guess = extrapolate;
+    rep.iterations = k + 1;
+    const std::vector<double> w_new = fluid_wrenches(solver, dt);
+    std::vector<double> r(w.size());
+    for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
+    const double scale = std::max(norm(w_new), weight_scale());
+    rep.interface_change = scale > 0.0 ? norm(r) / scale : 0.0;
+    rep.history.push_back(rep.interface_change);
+    if (rep.interface_change <= opt_.tolerance) break;
+    if (k + 1 == opt_.max_iterations) {
+      rep.converged = false;
+      break;
+    }
+    const double omega = aitken_.factor(r);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] += omega * r[i];
+  }
+  // The bodies take the placement the last fluid solve saw; the wrench it returned (within the
+  // tolerance of that placement's) starts the next step.
+  for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = moved[k];
+  return rep;
+}
+
+}  // namespace hibmpm

@@ -1,0 +1,111 @@
+#pragma once
+// Fluid-structure coupling of the physical step (paper Section 4, NUMERICS §4): the fluid is
+// solved with the immersed boundaries where the solid puts them, the fluid's force goes to the
+// solid, the solid's new surface and velocity become the boundary of the next fluid solve.
+// Two schemes:
+//  - explicit (the paper's sequence, a conventional serial staggered scheme): one pass per step;
+//    the solid advances under the force of the previous fluid solve. Cheap, but with a lagged
+//    force the added mass m_a of the fluid feeds back with the factor -m_a / m: it diverges
+//    when m_a > m (light bodies; a sphere has m_a = rho_f V / 2, so rho_s / rho_f < 1/2) and
+//    rings when m_a approaches m.
+//  - strong: fixed-point sub-iterations of the whole step (solid, IB, fluid) on the interface
+//    force, with Aitken's dynamic relaxation (Irons & Tuck 1969; Kuettler & Wall 2008), until
+//    the force changes by less than a tolerance. Stable at any density ratio the fixed point
+//    has a solution for; every sub-iteration restarts the fluid step from level n.
+// Now: rigid bodies (6-DOF, solid/rigid_body.hpp) driven by the force of the discrete momentum
+// balance and the torque of the surface tractions (NUMERICS §2.11), with their net weight
+// (m - rho_f V) g, the fluid solving for the dynamic pressure.
+#include <optional>
+#include <vector>
+
+#include "fluid/solver.hpp"
+#include "ib/immersed_bodies.hpp"
+#include "solid/rigid_body.hpp"
+
+namespace hibmpm {
+
+enum class CouplingScheme { explicit_staggered, strong };
+
+struct CouplingOptions {
+  CouplingScheme scheme = CouplingScheme::strong;
+  /// Converged when |W^{k+1} - W^k| <= tolerance * max(|W^{k+1}|, |net weight|), W the
+  /// stacked force and torque / size of every free body.
+  double tolerance = 1e-3;
+  int max_iterations = 30;
+  double initial_relaxation = 0.5;  // omega_0 of Aitken's sequence, every step
+};
+
+/// Aitken's Delta^2 relaxation of a vector fixed point x = G(x): x^{k+1} = x^k + omega_k r^k,
+/// r^k = G(x^k) - x^k, omega_k = -omega_{k-1} r^{k-1}.(r^k - r^{k-1}) / |r^k - r^{k-1}|^2.
+class AitkenRelaxation {
+ public:
+  explicit AitkenRelaxation(double omega0 = 0.5) : omega0_(omega0), omega_(omega0) {}
+  void restart() { previous_.clear(), omega_ = omega0_; }
+  /// The relaxation factor for residual r (updates the sequence).
+  double factor(const std::vector<double>& r);
+
+ private:
+  double omega0_, omega_;
+  std::vector<double> previous_;
+};
+
+/// A rigid body of the coupling: its dynamics and its index among the immersed bodies.
+struct FreeRigidBody {
+  int ib_index = 0;
+  RigidBody body;
+  double fluid_mass = 0.0;  // rho_f times its volume: the buoyancy
+  double size = 1.0;        // length that makes torque / size a force (the Aitken vector)
+};
+
+struct CouplingReport {
+  int iterations = 0;           // fluid solves this step
+  double interface_change = 0;  // last |W^{k+1} - W^k| / scale (0 for the explicit scheme)
+  bool converged = true;
+  StepReport fluid;             // of the last fluid solve
+  std::vector<double> history;  // interface change of every sub-iteration
+};
+
+/// Drives the free bodies of `ib` in reference units (fluid density 1).
+class RigidBodyCoupling {
+ public:
+  RigidBodyCoupling(ImmersedBodies& ib, std::vector<FreeRigidBody> bodies, const Vec3& gravity,
+                    const CouplingOptions& opt);
+
+  /// Places the free bodies at their current state (call before the first update of ib).
+  void place_bodies();
+  /// One coupled physical step of size dt: leaves the fluid at t + dt, the bodies at t + dt and
+  /// the IB classified for their new position. Throws NumericalError if the fluid blows up.
+  CouplingReport step(FluidSolver& solver, double dt);
+
+  int count() const { return static_cast<int>(bodies_.size()); }
+  const FreeRigidBody& body(int k) const { return bodies_.at(k); }
+  /// Hydrodynamic force and torque (about the centre of mass) on free body k from the last
+  /// fluid solve.
+  const Wrench& hydrodynamic(int k) const { return wrench_.at(k); }
+  /// Restart support: the bodies and the last hydrodynamic wrenches.
+  std::vector<FreeRigidBody>& bodies() { return bodies_; }
+  std::vector<Wrench>& wrenches() { return wrench_; }
+
+ private:
+  /// The rigid step from level n under the wrenches W (stacked), placed into the IB.
+  std::vector<RigidBody> advance(const std::vector<double>& w, double dt) const;
+  void place(const std::vector<RigidBody>& moved, double dt);
+  std::vector<double> fluid_wrenches(const FluidSolver& solver, double dt);
+  std::vector<double> stacked(const std::vector<Wrench>& w) const;
+  double weight_scale() const;
+
+  ImmersedBodies& ib_;
+  std::vector<FreeRigidBody> bodies_;
+  std::vector<Wrench> wrench_;
+  Vec3 gravity_;
+  CouplingOptions opt_;
+  AitkenRelaxation aitken_;
+};
+
+/// Net weight per unit body mass: a body of density ratio rho_s / rho_f = ratio in gravity g
+/// feels (m - rho_f V) g = m (1 - 1 / ratio) g.
+inline Vec3 net_gravity(const Vec3& g, double density_ratio) {
+  return (1.0 - 1.0 / density_ratio) * g;
+}
+
+}  // namespace hibmpm
