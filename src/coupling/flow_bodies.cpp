@@ -64,6 +64,7 @@ double spacing_near(const Grid& g, const Aabb& box) {
 
 CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domain) {
   CaseBodies out;
+  out.domain = domain;
   out.surfaces = flow_body_surfaces(f, c, domain, &out.notes);
   if (out.surfaces.empty()) return out;
   // Diameter of the sphere about the bounding-box centre through the farthest vertex: exactly
@@ -74,6 +75,13 @@ CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domai
   const double end = c.time.steady ? 0.0 : c.time.end;
   const long long steps = c.time.steady ? 0 : std::llround(c.time.end / c.time.dt);
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    if (c.bodies[b].model == "rigid") {
+      // Its motion is unknown: the settling velocity scale sqrt(|g| d |rho_s / rho_f - 1|).
+      const double ratio = c.bodies[b].density / c.fluid.density;
+      out.speed = std::max(out.speed, c.bodies[b].velocity.norm() +
+                                          std::sqrt(c.fluid.gravity.norm() * out.length * std::fabs(ratio - 1.0)));
+      continue;
+    }
     if (!c.bodies[b].moving()) continue;
     const PrescribedMotion m = prescribed_motion(c.bodies[b], 1.0, 1.0, 0.25 * c.time.dt);
     out.speed = std::max(out.speed, m.max_speed(out.surfaces[b].mesh, end));
@@ -101,6 +109,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   if (bodies.surfaces.empty()) return;
   std::vector<SurfaceMesh> at_rest;
   std::vector<PrescribedMotion> motion;
+  std::vector<FreeRigidBody> free;
   Aabb near;
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
     names_.push_back(c.bodies[b].name);
@@ -109,10 +118,13 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
     for (Vec3& x : m.vertices) x /= s.length;
     const Aabb box = bounding_box(m.vertices);
     near.add(box.lo), near.add(box.hi);
+    if (c.bodies[b].model == "rigid") free.push_back(free_body(c.bodies[b], int(b), m, c.fluid.density));
     at_rest.push_back(std::move(m));
     motion.push_back(prescribed_motion(c.bodies[b], s.length, s.velocity, 0.25 * c.time.dt / s.time()));
     moving_ = moving_ || c.bodies[b].moving();
   }
+  domain_.lo = bodies.domain.lo / s.length;
+  domain_.hi = bodies.domain.hi / s.length;
   const Aabb box = near.grown(0.1 * (near.hi - near.lo).maxCoeff());
   const double h = spacing_near(grid, box);
   ImmersedBodiesOptions opt;
@@ -123,6 +135,27 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   opt.traction_probe = c.ib.traction_probe;
   flux_correction_ = c.ib.volume_flux_correction == "on" || (c.ib.volume_flux_correction == "auto" && moving_);
   bodies_ = std::make_unique<ImmersedBodies>(grid, std::move(at_rest), std::move(motion), opt);
+  if (free.empty()) return;
+  CouplingOptions copt;
+  copt.scheme = c.coupling.scheme == "explicit" ? CouplingScheme::explicit_staggered : CouplingScheme::strong;
+  copt.tolerance = c.coupling.tolerance;
+  copt.max_iterations = c.coupling.max_iterations;
+  copt.initial_relaxation = c.coupling.relaxation;
+  copt.aitken = c.coupling.aitken;
+  copt.predictor = c.coupling.predictor;
+  const Vec3 g = c.fluid.gravity * s.length / (s.velocity * s.velocity);
+  coupling_ = std::make_unique<RigidBodyCoupling>(*bodies_, std::move(free), g, copt);
+  coupling_->place_bodies();
+}
+
+// A rigid body in reference units (fluid density 1): mass and inertia of the enclosed solid at
+// the density ratio, buoyancy from the enclosed volume, its initial velocity.
+FreeRigidBody FlowBodies::free_body(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density) const {
+  const MassProperties props = solid_mass_properties(m, b.density / fluid_density);
+  FreeRigidBody f{index, RigidBody(m, props), enclosed_volume(m.vertices, m.triangles), 0.0};
+  for (const Vec3& x : m.vertices) f.size = std::max(f.size, (x - props.centre).norm());
+  f.body.set_velocity(b.velocity / scale_.velocity, b.angular_velocity * scale_.time());
+  return f;
 }
 
 void FlowBodies::update(FluidSolver& solver, double t) {
@@ -135,9 +168,48 @@ void FlowBodies::update(FluidSolver& solver, double t) {
   fresh_forced_ += st.classification.fresh_forced;
 }
 
-void FlowBodies::sample(const FluidSolver& solver, double dt) {
+StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
+  if (!coupling_) {
+    if (moving_) update(solver, solver.time() + dt);
+    return solver.step(dt);
+  }
+  last_coupling_ = coupling_->step(solver, dt);
+  const BodyUpdateStats& st = bodies_->stats();
+  update_seconds_ += st.seconds;
+  ++updates_;
+  fresh_nodes_ += st.classification.fresh_nodes;
+  fresh_forced_ += st.classification.fresh_forced;
+  coupling_solves_ += last_coupling_.iterations;
+  ++coupling_steps_;
+  coupling_unconverged_ += !last_coupling_.converged;
+  // A body that reaches the domain boundary cannot be classified against it any more.
+  for (int k = 0; k < coupling_->count(); ++k) {
+    const FreeRigidBody& f = coupling_->body(k);
+    const Aabb box = bounding_box(bodies_->surfaces()[f.ib_index].vertices);
+    if ((box.lo.array() <= domain_.lo.array()).any() || (box.hi.array() >= domain_.hi.array()).any())
+      throw NumericalError(fmt::format(
+          "body '{}' reached the domain boundary at t = {:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m); the run stops "
+          "here: enlarge the domain or shorten time.end",
+          names_[f.ib_index], solver.time() * scale_.time(), f.body.centre()[0] * scale_.length,
+          f.body.centre()[1] * scale_.length, f.body.centre()[2] * scale_.length));
+  }
+  return last_coupling_.fluid;
+}
+
+std::vector<double> FlowBodies::checkpoint() const {
+  return coupling_ ? coupling_->save() : std::vector<double>{};
+}
+
+void FlowBodies::restore(const std::vector<double>& data, const fs::path& file) {
+  if (!coupling_) return;
+  if (!coupling_->restore(data))
+    throw InputError(fmt::format("checkpoint '{}' does not hold the state of this case's {} rigid bodies",
+                                 file.string(), coupling_->count()));
+}
+
+void FlowBodies::sample(const FluidSolver& solver) {
   if (!bodies_) return;
-  force_ = bodies_->momentum_forces(solver, dt);
+  force_ = bodies_->momentum_forces(solver);
   traction_.clear();
   for (int b = 0; b < count(); ++b) traction_.push_back(bodies_->traction(solver, b));
 }
@@ -148,6 +220,7 @@ std::vector<std::string> FlowBodies::columns() const {
     for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tx", "ty", "tz", "fx_surface",
                           "fy_surface", "fz_surface"})
       c.push_back(fmt::format("{}.{}", n, q));
+  if (coupling_) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
   return c;
 }
 
@@ -162,6 +235,7 @@ void FlowBodies::append_values(std::vector<double>& row) const {
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].torque[d] * torque : 0.0);
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].force[d] * force : 0.0);
   }
+  if (coupling_) row.insert(row.end(), {double(last_coupling_.iterations), last_coupling_.interface_change});
 }
 
 fs::path FlowBodies::surface_file(const fs::path& out, const std::string& name, long long step) {
@@ -227,6 +301,14 @@ Json FlowBodies::summary() const {
   s["fresh_nodes"] = (double)fresh_nodes_;
   s["fresh_forced"] = (double)fresh_forced_;
   s["volume_flux_correction"] = flux_correction_;
+  if (coupling_) {
+    Json cj = Json::object();
+    cj["steps"] = (double)coupling_steps_;
+    cj["fluid_solves"] = (double)coupling_solves_;
+    cj["fluid_solves_per_step"] = coupling_steps_ > 0 ? double(coupling_solves_) / double(coupling_steps_) : 0.0;
+    cj["unconverged_steps"] = (double)coupling_unconverged_;
+    s["coupling"] = cj;
+  }
   Json notes = Json::array();
   for (const auto& n : notes_) notes.push_back(n);
   s["notes"] = notes;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "coupling/fsi.hpp"
 #include "coupling/setup.hpp"
 #include "ib/immersed_bodies.hpp"
 #include "io/vtk.hpp"
@@ -22,7 +23,8 @@ struct CaseBodies {
   std::vector<NamedSurface> surfaces;
   std::vector<std::string> notes;  // repaired orientations
   double length = 0.0;             // first body's diameter (circumscribed about its box centre), 0 without bodies
-  double speed = 0.0;              // largest speed of a body point over the run (m/s)
+  double speed = 0.0;              // largest speed of a body point over the run (m/s); rigid: estimate
+  Aabb domain;                     // the grid's bounding box (m)
 };
 
 /// Builds and checks the case's bodies (inside `domain`, no overlap, and a moving body stays
@@ -36,16 +38,24 @@ class FlowBodies {
 
   int count() const { return bodies_ ? bodies_->count() : 0; }
   bool moving() const { return moving_; }
+  /// Whether some body is rigid: its motion comes from the FSI coupling (coupling/fsi.hpp).
+  bool coupled() const { return coupling_ != nullptr; }
   /// Whether the §2.10 volume-flux correction is on (immersed_boundary.volume_flux_correction).
   bool volume_flux_correction() const { return flux_correction_; }
 
   /// Places and classifies the bodies at reference time t and installs the IB treatment.
   /// Collective.
   void update(FluidSolver& solver, double t);
+  /// One physical step of the fluid with the bodies: placed by their prescribed motion, or
+  /// advanced with the fluid by the coupling (case [coupling]). Collective; throws
+  /// NumericalError when the fluid blows up or a rigid body leaves the domain.
+  StepReport advance(FluidSolver& solver, double dt);
+  /// Restart support of the coupled bodies (empty without them). restore() places them.
+  std::vector<double> checkpoint() const;
+  void restore(const std::vector<double>& data, const std::filesystem::path& file);
   /// Forces of every body from the solver's current state: the discrete momentum balance
-  /// (ImmersedBodies::momentum_forces; dt: the step just taken, 0 for steady) and the surface
-  /// tractions. Collective.
-  void sample(const FluidSolver& solver, double dt);
+  /// (ImmersedBodies::momentum_forces) and the surface tractions. Collective.
+  void sample(const FluidSolver& solver);
 
   /// series.csv columns and the values of the last sample (SI).
   std::vector<std::string> columns() const;
@@ -60,9 +70,15 @@ class FlowBodies {
 
  private:
   Scaling scale_;
+  FreeRigidBody free_body(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density) const;
+
   std::vector<std::string> names_, notes_;
   std::vector<std::string> shapes_;
   std::unique_ptr<ImmersedBodies> bodies_;
+  std::unique_ptr<RigidBodyCoupling> coupling_;
+  CouplingReport last_coupling_;
+  long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;
+  Aabb domain_;  // of the grid nodes (reference units): a rigid body must stay inside
   std::vector<SurfaceTraction> traction_;
   std::vector<Vec3> force_;  // momentum balance
   bool moving_ = false, flux_correction_ = false;

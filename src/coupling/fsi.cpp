@@ -8,7 +8,7 @@
 namespace hibmpm {
 
 double AitkenRelaxation::factor(const std::vector<double>& r) {
-  if (!previous_.empty()) {
+  if (dynamic_ && !previous_.empty()) {
     double num = 0.0, den = 0.0;
     for (std::size_t i = 0; i < r.size(); ++i) {
       const double dr = r[i] - previous_[i];
@@ -28,7 +28,7 @@ RigidBodyCoupling::RigidBodyCoupling(ImmersedBodies& ib, std::vector<FreeRigidBo
       wrench_(bodies_.size()),
       gravity_(gravity),
       opt_(opt),
-      aitken_(opt.initial_relaxation) {
+      aitken_(opt.initial_relaxation, opt.aitken) {
   for (FreeRigidBody& b : bodies_) {
     if (b.ib_index < 0 || b.ib_index >= ib_.count())
       throw std::invalid_argument("RigidBodyCoupling: body index outside the immersed bodies");
@@ -84,8 +84,8 @@ void RigidBodyCoupling::place_bodies() {
   place(now, 0.0);
 }
 
-std::vector<double> RigidBodyCoupling::fluid_wrenches(const FluidSolver& solver, double dt) {
-  const std::vector<Vec3> f = ib_.momentum_forces(solver, dt);
+std::vector<double> RigidBodyCoupling::fluid_wrenches(const FluidSolver& solver) {
+  const std::vector<Vec3> f = ib_.momentum_forces(solver);
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     wrench_[k].force = f.at(bodies_[k].ib_index);
     wrench_[k].torque = ib_.traction(solver, bodies_[k].ib_index).torque;
@@ -110,17 +110,21 @@ double norm(const std::vector<double>& x) {
 CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
   CouplingReport rep;
   const double t1 = solver.time() + dt;
-  std::vector<double> w = stacked(wrench_);
+  const std::vector<double> w_n = stacked(wrench_);
+  std::vector<double> w = w_n;
   if (opt_.scheme == CouplingScheme::explicit_staggered) {
     const std::vector<RigidBody> moved = advance(w, dt);
     place(moved, dt);
     ib_.update(solver, t1);
     rep.fluid = solver.step(dt);
     rep.iterations = 1;
-    fluid_wrenches(solver, dt);
+    fluid_wrenches(solver);
     for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = moved[k];
+    previous_ = w_n;
     return rep;
   }
+  if (opt_.predictor && !previous_.empty())
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * w_n[i] - previous_[i];
   // Level n and n-1 of the fluid, to restart every sub-iteration from (the last iterate is
   // kept as the initial guess of the next: it is closer than the extrapolation from n).
   const Grid& grid = solver.grid();
@@ -152,7 +156,7 @@ CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
     }
     solver.params().extrapolate_guess = extrapolate;
     rep.iterations = k + 1;
-    const std::vector<double> w_new = fluid_wrenches(solver, dt);
+    const std::vector<double> w_new = fluid_wrenches(solver);
     std::vector<double> r(w.size());
     for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
     const double scale = std::max(norm(w_new), weight_scale());
@@ -169,7 +173,45 @@ CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
   // The bodies take the placement the last fluid solve saw; the wrench it returned (within the
   // tolerance of that placement's) starts the next step.
   for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = moved[k];
+  previous_ = w_n;
   return rep;
+}
+
+// Per body: t, centre (3), velocity (3), angular momentum (3), orientation (w, x, y, z); then
+// the last wrenches and the ones before (6 per body, empty before the second step).
+std::vector<double> RigidBodyCoupling::save() const {
+  std::vector<double> d;
+  for (const FreeRigidBody& b : bodies_) {
+    const RigidBodyState s = b.body.state();
+    d.push_back(s.time);
+    for (const Vec3* v : {&s.centre, &s.velocity, &s.angular_momentum}) d.insert(d.end(), v->data(), v->data() + 3);
+    d.insert(d.end(), {s.orientation.w(), s.orientation.x(), s.orientation.y(), s.orientation.z()});
+  }
+  const std::vector<double> w = stacked(wrench_);
+  d.insert(d.end(), w.begin(), w.end());
+  d.insert(d.end(), previous_.begin(), previous_.end());
+  return d;
+}
+
+bool RigidBodyCoupling::restore(const std::vector<double>& d) {
+  const std::size_t n = bodies_.size(), state = 14 * n;
+  if (d.size() != state + 6 * n && d.size() != state + 12 * n) return false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* s = d.data() + 14 * k;
+    RigidBodyState st;
+    st.time = s[0];
+    st.centre = Vec3(s[1], s[2], s[3]);
+    st.velocity = Vec3(s[4], s[5], s[6]);
+    st.angular_momentum = Vec3(s[7], s[8], s[9]);
+    st.orientation = Quat(s[10], s[11], s[12], s[13]);
+    bodies_[k].body.set_state(st);
+    const double* w = d.data() + state + 6 * k;
+    wrench_[k].force = Vec3(w[0], w[1], w[2]);
+    wrench_[k].torque = bodies_[k].size * Vec3(w[3], w[4], w[5]);
+  }
+  previous_.assign(d.begin() + std::ptrdiff_t(state + 6 * n), d.end());
+  place_bodies();
+  return true;
 }
 
 }  // namespace hibmpm

@@ -33,19 +33,24 @@ struct CouplingOptions {
   double tolerance = 1e-3;
   int max_iterations = 30;
   double initial_relaxation = 0.5;  // omega_0 of Aitken's sequence, every step
+  bool aitken = true;               // false: the constant factor initial_relaxation
+  /// First guess of a step's wrench: 2 W^n - W^{n-1} (true) or W^n.
+  bool predictor = true;
 };
 
 /// Aitken's Delta^2 relaxation of a vector fixed point x = G(x): x^{k+1} = x^k + omega_k r^k,
 /// r^k = G(x^k) - x^k, omega_k = -omega_{k-1} r^{k-1}.(r^k - r^{k-1}) / |r^k - r^{k-1}|^2.
 class AitkenRelaxation {
  public:
-  explicit AitkenRelaxation(double omega0 = 0.5) : omega0_(omega0), omega_(omega0) {}
+  explicit AitkenRelaxation(double omega0 = 0.5, bool dynamic = true)
+      : omega0_(omega0), omega_(omega0), dynamic_(dynamic) {}
   void restart() { previous_.clear(), omega_ = omega0_; }
   /// The relaxation factor for residual r (updates the sequence).
   double factor(const std::vector<double>& r);
 
  private:
   double omega0_, omega_;
+  bool dynamic_;
   std::vector<double> previous_;
 };
 
@@ -82,21 +87,23 @@ class RigidBodyCoupling {
   /// Hydrodynamic force and torque (about the centre of mass) on free body k from the last
   /// fluid solve.
   const Wrench& hydrodynamic(int k) const { return wrench_.at(k); }
-  /// Restart support: the bodies and the last hydrodynamic wrenches.
-  std::vector<FreeRigidBody>& bodies() { return bodies_; }
-  std::vector<Wrench>& wrenches() { return wrench_; }
+  /// Restart support: body states and the wrenches of the last two steps, stacked.
+  std::vector<double> save() const;
+  /// Restores what save() wrote and places the bodies; false if `data` does not fit.
+  bool restore(const std::vector<double>& data);
 
  private:
   /// The rigid step from level n under the wrenches W (stacked), placed into the IB.
   std::vector<RigidBody> advance(const std::vector<double>& w, double dt) const;
   void place(const std::vector<RigidBody>& moved, double dt);
-  std::vector<double> fluid_wrenches(const FluidSolver& solver, double dt);
+  std::vector<double> fluid_wrenches(const FluidSolver& solver);
   std::vector<double> stacked(const std::vector<Wrench>& w) const;
   double weight_scale() const;
 
   ImmersedBodies& ib_;
   std::vector<FreeRigidBody> bodies_;
   std::vector<Wrench> wrench_;
+  std::vector<double> previous_;  // stacked wrench of the step before (predictor), empty at first
   Vec3 gravity_;
   CouplingOptions opt_;
   AitkenRelaxation aitken_;

@@ -174,7 +174,7 @@ class Run {
       bodies_->update(*solver_, solver_->time());
       solver_->initialize();
     }
-    bodies_->sample(*solver_, 0.0);
+    bodies_->sample(*solver_);
     // Steady runs count pseudo iterations where unsteady runs count steps.
     std::vector<std::string> columns = {cfg_.time.steady ? "pseudo_iteration" : "step", "pseudo_iterations",
                                         "residual", "divergence"};
@@ -246,9 +246,8 @@ class Run {
     const long long total = std::llround(cfg_.time.end / cfg_.time.dt);
     const long long cap = cfg_.time.max_steps > 0 ? std::min(total, cfg_.time.max_steps) : total;
     while (solver_->step_count() < cap) {
-      if (bodies_->moving()) bodies_->update(*solver_, solver_->time() + dt);
-      last = solver_->step(dt);
-      bodies_->sample(*solver_, dt);
+      last = bodies_->advance(*solver_, dt);
+      bodies_->sample(*solver_);
       total_pseudo_ += last.pseudo_iterations;
       after_step(last);
       progress.update(solver_->step_count(), sim_time(), double(solver_->step_count()) / double(cap),
@@ -264,7 +263,7 @@ class Run {
     double first = -1.0;
     while (total_pseudo_ < budget) {
       last = solver_->solve_steady(std::min(kSteadyChunk, budget - int(total_pseudo_)), 0.0);
-      bodies_->sample(*solver_, 0.0);
+      bodies_->sample(*solver_);
       if (first < 0) first = last.residual0;
       total_pseudo_ += last.pseudo_iterations;
       pseudo_step_ += 1;
@@ -351,6 +350,7 @@ class Run {
       for (const auto& [t, n] : outputs_) times.push_back(t), steps.push_back(double(n));
       c.add("output_times", times);
       c.add("output_steps", steps);
+      if (bodies_->coupled()) c.add("rigid_bodies", bodies_->checkpoint());
       if (root_) write_checkpoint(out_ / kCheckpointName, c);
     });
   }
@@ -380,6 +380,7 @@ class Run {
     const auto& steps = c.array("output_steps", file);
     for (std::size_t o = 0; o < times.size() && o < steps.size(); ++o)
       outputs_.emplace_back(times[o], (long long)steps[o]);
+    if (bodies_->coupled()) bodies_->restore(c.array("rigid_bodies", file), file);
   }
 
   void write_summary(const std::string& status, const StepReport& last, double wall) {

@@ -132,13 +132,9 @@ void ImmersedBodies::update(FluidSolver& solver, double t) {
 // it (the largest winding number where several do).
 void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes) {
   const std::size_t n = surfaces_.size();
-  layer_.assign(n, {});
   members_.assign(n, {});
-  for (const IbNode& node : ib_nodes) {
-    const std::ptrdiff_t o = grid_.offset(node.ijk[0], node.ijk[1], node.ijk[2]);
-    layer_[node.body].push_back(o);
-    members_[node.body].push_back(o);
-  }
+  for (const IbNode& node : ib_nodes)
+    members_[node.body].push_back(grid_.offset(node.ijk[0], node.ijk[1], node.ijk[2]));
   std::vector<Aabb> boxes;
   for (const SurfaceMesh& m : surfaces_) boxes.push_back(bounding_box(m.vertices));
   for_each(grid_.owned(), [&](int i, int j, int k) {
@@ -158,21 +154,14 @@ void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNo
   });
 }
 
-std::vector<Vec3> ImmersedBodies::momentum_forces(const FluidSolver& solver, double dt) const {
+std::vector<Vec3> ImmersedBodies::momentum_forces(const FluidSolver& solver) const {
   if (!flux_) flux_ = std::make_unique<FlowState>(grid_, "ib_flux_");
   solver.flux_sums(*flux_);
-  const FlowState& q = solver.state();
-  const FlowState& prev = solver.level_nm1();
-  const double* vol = solver.metrics().volume.data();
   std::vector<double> sum(3 * surfaces_.size(), 0.0);
-  for (std::size_t b = 0; b < surfaces_.size(); ++b) {
-    // Net flux out of the set = -(flux into it) = minus the force on its contents.
+  // Net flux out of the set = -(flux into it) = minus the force on its contents.
+  for (std::size_t b = 0; b < surfaces_.size(); ++b)
     for (std::ptrdiff_t o : members_[b])
       for (int d = 0; d < 3; ++d) sum[3 * b + d] -= (*flux_)[1 + d].data()[o];
-    if (dt > 0.0)
-      for (std::ptrdiff_t o : layer_[b])
-        for (int d = 0; d < 3; ++d) sum[3 * b + d] -= vol[o] * (q[1 + d].data()[o] - prev[1 + d].data()[o]) / dt;
-  }
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, grid_.comm());
   std::vector<Vec3> f(surfaces_.size());
   for (std::size_t b = 0; b < f.size(); ++b) f[b] = Vec3(sum[3 * b], sum[3 * b + 1], sum[3 * b + 2]);

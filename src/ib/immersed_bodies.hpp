@@ -95,10 +95,10 @@ class ImmersedBodies {
   SurfaceTraction traction(const FluidSolver& solver, int body) const;
   /// Force of the fluid on every body from the discrete momentum balance (NUMERICS §2.11): the
   /// net momentum flux (convective, pressure, viscous, dissipative) from the fluid nodes into
-  /// the body's IB and solid nodes, less the change of the fluid momentum in its IB layer over
-  /// the last step of size dt (0: steady, no such term). It is what the discrete fluid equations
-  /// exchange with the body, so it obeys the solver's global momentum balance. Collective.
-  std::vector<Vec3> momentum_forces(const FluidSolver& solver, double dt) const;
+  /// the body's IB and solid nodes. It is what the discrete fluid equations exchange with the
+  /// body and the IB layer, whose values the reconstruction sets (docs/immersed-boundary.md:
+  /// why the layer's own momentum is left out). Collective.
+  std::vector<Vec3> momentum_forces(const FluidSolver& solver) const;
 
  private:
   void assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes);
@@ -113,8 +113,8 @@ class ImmersedBodies {
   std::shared_ptr<IbReconstruction> recon_;
   BodyUpdateStats stats_;
   double time_ = 0.0;
-  // Owned-node offsets per body: IB nodes (the fluid layer) and IB + solid nodes (the balance set).
-  std::vector<std::vector<std::ptrdiff_t>> layer_, members_;
+  // Owned-node offsets of the IB and solid nodes of every body (the balance set).
+  std::vector<std::vector<std::ptrdiff_t>> members_;
   mutable std::unique_ptr<FlowState> flux_;
 };
 

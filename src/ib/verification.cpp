@@ -250,7 +250,7 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   const FlowState& q = c.solver->state();
   out.traction = ib.traction(*c.solver, 0);
   out.cd = out.traction.force[0] / (std::numbers::pi / 8.0);
-  out.cd_ib_balance = ib.momentum_forces(*c.solver, 0.0)[0][0] / (std::numbers::pi / 8.0);
+  out.cd_ib_balance = ib.momentum_forces(*c.solver)[0][0] / (std::numbers::pi / 8.0);
   out.cd_near_probe =
       surface_traction(g, c.solver->flags(), q, bodies[0], 0, ib.reconstruction().kinematics(), re_solver,
                        Vec3::Zero(), 0.75)
@@ -310,6 +310,9 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
   const double dt = s.travel / steps;
   FluidParams p = lid_cavity_params(s.re);
   p.beta = s.beta > 0.0 ? s.beta : std::pow(1.5 / dt, 2);
+  // The momentum dissipation scales with sqrt(beta) |S|: at this beta it would be some ten times
+  // the viscous term at the grid scale (docs/fsi.md). The cell Reynolds number is 2.5 at d/h 8.
+  p.eps4_momentum = 0.0;
   p.multigrid_levels = s.multigrid_levels;
   p.max_pseudo_iterations = s.max_cycles;
   p.tol_residual_rel = s.tol_residual_rel;
@@ -352,7 +355,7 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
     const SurfaceTraction tr = ib.traction(*c.solver, 0);
     out.t.push_back(c.solver->time());
     out.cd.push_back(-tr.force[0] / q_ref);
-    out.cd_balance.push_back(-ib.momentum_forces(*c.solver, out.dt)[0][0] / q_ref);
+    out.cd_balance.push_back(-ib.momentum_forces(*c.solver)[0][0] / q_ref);
     out.cd_pressure.push_back(-pressure_force_x(ib.surfaces()[0], tr) / q_ref);
     if (progress) progress(n, steps);
   }

@@ -131,10 +131,20 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
                                                   "function; use model = \"prescribed\"",
                                                   at));
     if (!c.solid_only) {  // what a flow run can do with a body so far
-      if (b.model != "fixed" && b.model != "prescribed")
-        ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": bodies in a flow are \"fixed\" or "
-                                                    "\"prescribed\" so far (the solid coupling is not available yet)",
+      if (b.model != "fixed" && b.model != "prescribed" && b.model != "rigid")
+        ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": bodies in a flow are \"fixed\", "
+                                                    "\"prescribed\" or \"rigid\" so far (the MPM coupling is not "
+                                                    "available yet)",
                                                     at, b.model));
+      if (b.model == "rigid" && !(b.density > 0.0))
+        ck.fail(f.where(at + ".density"),
+                fmt::format("'{}.density' must be positive for a rigid body (its mass and inertia)", at));
+      if (b.model == "rigid" && (b.velocity_function != std::array<std::string, 3>{} ||
+                                 b.angular_velocity_function != std::array<std::string, 3>{}))
+        ck.fail(f.where(at + ".velocity_function"),
+                fmt::format("'{}' is rigid: its motion follows from the forces; time functions need model = "
+                            "\"prescribed\"",
+                            at));
       if (b.two_sided)
         ck.fail(f.where(at + ".two_sided"),
                 fmt::format("'{}.two_sided' = true: the two-sided membrane treatment is not "
@@ -177,8 +187,8 @@ bool BodyConfig::moving() const {
   const auto any = [](const std::array<std::string, 3>& f) {
     return std::any_of(f.begin(), f.end(), [](const std::string& e) { return !e.empty(); });
   };
-  return velocity.norm() > 0.0 || angular_velocity.norm() > 0.0 || any(velocity_function) ||
-         any(angular_velocity_function);
+  return model == "rigid" || model == "mpm_solid" || model == "membrane" || velocity.norm() > 0.0 ||
+         angular_velocity.norm() > 0.0 || any(velocity_function) || any(angular_velocity_function);
 }
 
 FaceKind face_kind_from_string(const std::string& s) {
@@ -340,6 +350,9 @@ CaseConfig build_case_config(const CaseFile& f) {
   c.ib = {f.string("immersed_boundary.profile"), f.boolean("immersed_boundary.all_fluid_probe"),
           f.number("immersed_boundary.search_radius"), f.number("immersed_boundary.traction_probe"),
           f.string("immersed_boundary.volume_flux_correction")};
+  c.coupling = {f.string("coupling.scheme"),     f.number("coupling.tolerance"),
+                f.number("coupling.relaxation"), int(f.integer("coupling.max_iterations")),
+                f.boolean("coupling.aitken"),    f.boolean("coupling.predictor")};
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     if (c.time.steady && c.bodies[b].moving())
       ck.fail(f.where(fmt::format("body[{}].model", b)),

@@ -71,6 +71,13 @@ struct ImmersedBoundaryConfig {
   std::string volume_flux_correction = "auto";
 };
 
+struct CouplingConfig {
+  std::string scheme = "strong";  // "explicit" or "strong"
+  double tolerance = 1e-4, relaxation = 0.5;
+  int max_iterations = 20;
+  bool aitken = true, predictor = true;
+};
+
 struct TimeConfig {
   bool steady = false;
   double dt = 1.0, end = 1.0;
@@ -106,6 +113,7 @@ struct BodyConfig {
   double c1 = 0.0, c2 = 0.0, bulk_modulus = 0.0, thickness = 0.0, surface_modulus = 0.0;
   double cell_size = 0.0, flip_ratio = 0.99, cfl = 0.2, damping = 0.0;
   double pressure = 0.0, ramp_time = 0.0;
+  /// Prescribed motion, or a body whose motion the coupling integrates (rigid, MPM, membrane).
   bool moving() const;
 };
 
@@ -116,6 +124,7 @@ struct CaseConfig {
   FluidConfig fluid;
   SolverConfig solver;
   ImmersedBoundaryConfig ib;
+  CouplingConfig coupling;
   TimeConfig time;
   std::array<FaceConfig, 6> faces;  // xmin, xmax, ymin, ymax, zmin, zmax
   std::size_t body_count = 0;

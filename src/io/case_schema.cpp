@@ -332,13 +332,18 @@ std::vector<KeySpec> build_keys() {
                          "relaxation)."),
                      {"explicit", "strong"}));
   k.push_back(positive(key("coupling.tolerance", T::number, "-", "1e-4",
-                           "Interface residual |r| / |d - d^n| at which the sub-iterations stop.")));
-  k.push_back(at_least(key("coupling.max_iterations", T::integer, "-", "20", "Cap on coupling sub-iterations."), 1));
-  k.push_back(between(key("coupling.relaxation", T::number, "-", "0.3", "First (and fallback) relaxation factor."),
+                           "Strong scheme: sub-iterations stop when the interface force and torque / size of the "
+                           "bodies change by less than this fraction of their size (or of the net weight).")));
+  k.push_back(at_least(key("coupling.max_iterations", T::integer, "-", "20",
+                           "Cap on coupling sub-iterations (fluid solves) per step; a step that reaches it is "
+                           "counted unconverged."),
+                       1));
+  k.push_back(between(key("coupling.relaxation", T::number, "-", "0.5",
+                          "First relaxation factor of every step (Aitken), or the constant one (`aitken` = false)."),
                       0.0, 1.0));
   k.push_back(key("coupling.aitken", T::boolean, "-", "true", "Aitken update of the relaxation factor."));
   k.push_back(key("coupling.predictor", T::boolean, "-", "true",
-                  "Extrapolate the interface to the new time level before the fluid solve."));
+                  "Strong scheme: start a step from the force extrapolated from the last two steps."));
 
   // [output]
   k.push_back(key("output.dir", T::string, "-", "\"\"", "Output folder; empty = `out/<case.name>/`."));

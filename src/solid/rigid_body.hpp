@@ -46,6 +46,13 @@ Wrench resultant(const std::vector<Vec3>& x, const std::vector<Vec3>& f, const V
 
 enum class RigidBodyMotion { free, fixed, prescribed };
 
+/// What a restart needs of a rigid body.
+struct RigidBodyState {
+  double time = 0.0;
+  Vec3 centre = Vec3::Zero(), velocity = Vec3::Zero(), angular_momentum = Vec3::Zero();
+  Quat orientation = Quat::Identity();
+};
+
 class RigidBody {
  public:
   /// v(t) and omega(t) of a prescribed motion (world frame, t = time at the end of the step).
@@ -64,6 +71,10 @@ class RigidBody {
   void step(double dt, const Wrench& external);
 
   double time() const { return t_; }
+  RigidBodyState state() const { return {t_, xc_, vc_, L_, q_}; }
+  void set_state(const RigidBodyState& s) {
+    t_ = s.time, xc_ = s.centre, vc_ = s.velocity, L_ = s.angular_momentum, q_ = s.orientation;
+  }
   const Vec3& centre() const { return xc_; }
   const Vec3& velocity() const { return vc_; }
   const Quat& orientation() const { return q_; }

@@ -368,6 +368,40 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
   EXPECT_EQ(csv_column(part / "series.csv", "sphere.fx"), csv_column(full / "series.csv", "sphere.fx"));
 }
 
+// A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
+// its net weight, with every strongly coupled step converged, and a resumed run continues bit
+// for bit (fluid, body state and force history).
+TEST(Cli, RigidSphereSettlesThroughTheCouplingAndResumesBitIdentically) {
+  const fs::path full = scratch() / "settling_full", part = scratch() / "settling_part";
+  fs::remove_all(full);
+  fs::remove_all(part);
+  const std::string c = shipped("tencate_E4.toml").string();
+  const std::string opts =
+      " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
+      " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+  Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto t = csv_column(full / "series.csv", "time"), vz = csv_column(full / "series.csv", "sphere.vz");
+  const auto it = csv_column(full / "series.csv", "coupling_iterations");
+  ASSERT_EQ(vz.size(), 6u);
+  const double free_fall = 9.81 * (1.0 - 960.0 / 1120.0);
+  for (std::size_t n = 0; n < vz.size(); ++n) {
+    EXPECT_LT(vz[n], n == 0 ? 0.0 : vz[n - 1]) << n;  // falls faster and faster
+    EXPECT_GT(vz[n], -free_fall * t[n]) << n;
+    EXPECT_GE(it[n], 1.0);
+    EXPECT_LT(it[n], 20.0) << n;  // converged before coupling.max_iterations
+  }
+  const std::string summary = slurp(full / "summary.json");
+  EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
+  EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
+
+  expect_resume_matches(c + opts, full, part);
+  for (const char* col : {"sphere.z", "sphere.vz", "sphere.fz", "coupling_change"})
+    EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
+  EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
+            hibmpm::read_checkpoint(full / "checkpoint.bin").array("rigid_bodies", full));
+}
+
 // Every body problem a case can have: exit 2 naming the key (and the file where there is one),
 // and no output folder.
 TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
@@ -385,7 +419,8 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
   const struct {
     std::string args, expect;
   } cases[] = {
-      {sphere + " --set body[0].model=\"rigid\"", "body[0].model"},
+      {sphere + " --set body[0].model=\"rigid\"", "body[0].density"},
+      {sphere + " --set body[0].model=\"rigid\" --set body[0].density=1100.0", "time.steady"},
       {sphere + " --set body[0].two_sided=true", "body[0].two_sided"},
       {sphere + " --set body[0].velocity=[0.01,0.0,0.0]", "use model = \"prescribed\""},
       {sphere + " --set body[0].model=\"prescribed\" --set body[0].velocity=[0.01,0.0,0.0]", "time.steady"},

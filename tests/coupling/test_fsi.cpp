@@ -1,9 +1,10 @@
 // FSI coupling of rigid bodies (coupling/fsi.hpp): Aitken's relaxation on a fixed point the
 // plain iteration cannot solve, and spheres released from rest in a closed box of fluid. Their
 // first motion is set by the added mass: (m + m_a) A = (m - rho_f V) g. The discrete m_a of an
-// IB sphere at d/h = 8 is several times the potential-flow rho_f V / 2 (the fluid layer of the IB
-// nodes moves with the body; docs/fsi.md), so the tests measure it on a heavy sphere and check
-// that a light one, which only the strongly coupled scheme can follow, obeys the same balance.
+// IB sphere at d/h = 8 is 1.34 rho_f V, well above the potential-flow 0.56 with these walls (the
+// no-slip reconstruction drags a layer of about one cell along; docs/fsi.md), so the tests
+// measure it on a heavy sphere and check that a light one, which only the strongly coupled
+// scheme can follow, obeys the same balance.
 #include <gtest/gtest.h>
 
 #include <cmath>
