@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "util/atomic_file.hpp"
 #include "grid/petsc.hpp"
@@ -108,6 +112,32 @@ int run_validation(const std::vector<std::string>& names, ValidationMode mode, c
                (out / "report.md").string(), failures);
   }
   return failures == 0 ? kExitOk : 1;
+}
+
+std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,
+                                                  const std::vector<std::string>& names) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("cannot open {}", path.string()));
+  std::vector<int> at;
+  std::vector<std::vector<double>> cols(names.size());
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (at.empty()) {
+      for (const std::string& n : names) {
+        const auto it = std::find(cells.begin(), cells.end(), n);
+        if (it == cells.end()) throw std::runtime_error(fmt::format("{}: no column '{}'", path.string(), n));
+        at.push_back(int(it - cells.begin()));
+      }
+      continue;
+    }
+    if (int(cells.size()) <= *std::max_element(at.begin(), at.end())) continue;
+    for (std::size_t c = 0; c < at.size(); ++c) cols[c].push_back(std::stod(cells[at[c]]));
+  }
+  if (at.empty() || cols[0].empty()) throw std::runtime_error(fmt::format("{}: no data rows", path.string()));
+  return cols;
 }
 
 std::filesystem::path shared_reference(const std::string& name) {

@@ -56,6 +56,11 @@ int run_validation(const std::vector<std::string>& names, ValidationMode mode, c
 /// the source tree, or $HIBMPM_SHARED_DIR/reference/<name>).
 std::filesystem::path shared_reference(const std::string& name);
 
+/// The named columns of a CSV file with a header row ('#' lines are comments; rows too short
+/// for a column are skipped). Throws std::runtime_error naming the file and what is missing.
+std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,
+                                                  const std::vector<std::string>& names);
+
 /// Runs a plotting script from tools/ with Debian's python (it has matplotlib).
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args);
 

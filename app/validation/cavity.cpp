@@ -180,34 +180,15 @@ struct Reference {
 Reference read_reference(const std::filesystem::path& path, const std::string& coord_col, const std::string& value_col,
                          double a, double b, double c) {
   Reference ref;
-  std::ifstream in(path);
-  if (!in) {
-    ref.error = fmt::format("cannot open {}", path.string());
-    return ref;
-  }
-  std::string line;
-  int ic = -1, iv = -1;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
-    if (ic < 0) {
-      for (int i = 0; i < int(cells.size()); ++i) {
-        if (cells[i] == coord_col) ic = i;
-        if (cells[i] == value_col) iv = i;
-      }
-      if (ic < 0 || iv < 0) {
-        ref.error = fmt::format("{}: no columns '{}' and '{}'", path.string(), coord_col, value_col);
-        return ref;
-      }
-      continue;
+  try {
+    const auto cols = read_csv_columns(path, {coord_col, value_col});
+    for (std::size_t i = 0; i < cols[0].size(); ++i) {
+      ref.coord.push_back(a + b * cols[0][i]);
+      ref.value.push_back(c * cols[1][i]);
     }
-    if (int(cells.size()) <= std::max(ic, iv)) continue;
-    ref.coord.push_back(a + b * std::stod(cells[ic]));
-    ref.value.push_back(c * std::stod(cells[iv]));
+  } catch (const std::runtime_error& e) {
+    ref.error = e.what();
   }
-  if (ref.coord.empty()) ref.error = fmt::format("{}: no data rows", path.string());
   return ref;
 }
 

@@ -127,6 +127,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   domain_.hi = bodies.domain.hi / s.length;
   const Aabb box = near.grown(0.1 * (near.hi - near.lo).maxCoeff());
   const double h = spacing_near(grid, box);
+  h_near_ = h;
   ImmersedBodiesOptions opt;
   opt.reconstruction.profile =
       c.ib.profile == "linear" ? ReconstructionOptions::Profile::linear : ReconstructionOptions::Profile::quadratic;
@@ -182,16 +183,17 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
   coupling_solves_ += last_coupling_.iterations;
   ++coupling_steps_;
   coupling_unconverged_ += !last_coupling_.converged;
-  // A body that reaches the domain boundary cannot be classified against it any more.
-  for (int k = 0; k < coupling_->count(); ++k) {
+  // Without a contact model a body that comes within a cell of the domain boundary ends the run.
+  for (int k = 0; k < coupling_->count() && stop_reason_.empty(); ++k) {
     const FreeRigidBody& f = coupling_->body(k);
     const Aabb box = bounding_box(bodies_->surfaces()[f.ib_index].vertices);
-    if ((box.lo.array() <= domain_.lo.array()).any() || (box.hi.array() >= domain_.hi.array()).any())
-      throw NumericalError(fmt::format(
-          "body '{}' reached the domain boundary at t = {:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m); the run stops "
-          "here: enlarge the domain or shorten time.end",
+    if ((box.lo.array() - h_near_ <= domain_.lo.array()).any() ||
+        (box.hi.array() + h_near_ >= domain_.hi.array()).any())
+      stop_reason_ = fmt::format(
+          "stopped: body '{}' came within a grid spacing of the domain boundary at t = {:.6g} s (centre ({:.4g}, "
+          "{:.4g}, {:.4g}) m; there is no contact model)",
           names_[f.ib_index], solver.time() * scale_.time(), f.body.centre()[0] * scale_.length,
-          f.body.centre()[1] * scale_.length, f.body.centre()[2] * scale_.length));
+          f.body.centre()[1] * scale_.length, f.body.centre()[2] * scale_.length);
   }
   return last_coupling_.fluid;
 }

@@ -48,8 +48,11 @@ class FlowBodies {
   void update(FluidSolver& solver, double t);
   /// One physical step of the fluid with the bodies: placed by their prescribed motion, or
   /// advanced with the fluid by the coupling (case [coupling]). Collective; throws
-  /// NumericalError when the fluid blows up or a rigid body leaves the domain.
+  /// NumericalError when the fluid blows up.
   StepReport advance(FluidSolver& solver, double dt);
+  /// Non-empty once a rigid body came within a grid spacing of the domain boundary: the run
+  /// ends there (no contact model yet).
+  const std::string& stop_reason() const { return stop_reason_; }
   /// Restart support of the coupled bodies (empty without them). restore() places them.
   std::vector<double> checkpoint() const;
   void restore(const std::vector<double>& data, const std::filesystem::path& file);
@@ -78,7 +81,9 @@ class FlowBodies {
   std::unique_ptr<RigidBodyCoupling> coupling_;
   CouplingReport last_coupling_;
   long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;
-  Aabb domain_;  // of the grid nodes (reference units): a rigid body must stay inside
+  Aabb domain_;        // of the grid nodes (reference units): a rigid body must stay inside
+  double h_near_ = 0;  // longest grid edge near the bodies at t = 0
+  std::string stop_reason_;
   std::vector<SurfaceTraction> traction_;
   std::vector<Vec3> force_;  // momentum balance
   bool moving_ = false, flux_correction_ = false;

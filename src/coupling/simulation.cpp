@@ -254,6 +254,7 @@ class Run {
                       fmt::format("res {:.2e}  div {:.1e}  it {}", last.residual, last.divergence,
                                   last.pseudo_iterations));
       if (stop_requested(comm_)) return "interrupted";
+      if (!bodies_->stop_reason().empty()) return bodies_->stop_reason();
     }
     return "completed";
   }
