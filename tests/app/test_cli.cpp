@@ -28,8 +28,11 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(HIBMPM_EXE) + " " + args + " 2>&1";
+// hibmpm with `args`, on `ranks` MPI ranks (1: without mpiexec).
+Result run(const std::string& args, int ranks = 1) {
+  const std::string launcher =
+      ranks > 1 ? std::string(HIBMPM_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) + " " : "";
+  const std::string cmd = launcher + HIBMPM_EXE + " " + args + " 2>&1";
   Result r{-1, {}};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -370,8 +373,8 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
 
 // A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
 // its net weight, with every strongly coupled step converged, and a resumed run continues bit
-// for bit (fluid, body state and force history).
-TEST(Cli, RigidSphereSettlesThroughTheCouplingAndResumesBitIdentically) {
+// for bit (fluid, body state and force history); on two ranks it follows the same trajectory.
+TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRanks) {
   const fs::path full = scratch() / "settling_full", part = scratch() / "settling_part";
   fs::remove_all(full);
   fs::remove_all(part);
@@ -400,6 +403,19 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingAndResumesBitIdentically) {
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
   EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
             hibmpm::read_checkpoint(full / "checkpoint.bin").array("rigid_bodies", full));
+
+  // Two ranks follow the same trajectory (issue: 1 and 2 ranks agree within 1e-10).
+  const fs::path two = scratch() / "settling_two";
+  fs::remove_all(two);
+  r = run("run " + c + " --quiet --out " + two.string() + opts + " --set time.max_steps=6", 2);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto z1 = csv_column(full / "series.csv", "sphere.z"), z2 = csv_column(two / "series.csv", "sphere.z");
+  const auto w2 = csv_column(two / "series.csv", "sphere.vz");
+  ASSERT_EQ(z2.size(), z1.size());
+  for (std::size_t n = 0; n < z1.size(); ++n) {
+    EXPECT_NEAR(z2[n], z1[n], 1e-10 * std::fabs(z1[n])) << n;
+    EXPECT_NEAR(w2[n], vz[n], 1e-10 * std::fabs(vz[n])) << n;
+  }
 }
 
 // Every body problem a case can have: exit 2 naming the key (and the file where there is one),
@@ -453,19 +469,12 @@ TEST(Cli, DiskFullExits2NamingTheFileAndLeavesCompleteFiles) {
   fs::create_directories(mnt);
   if (std::system(("mount -t tmpfs -o size=512k tmpfs " + mnt.string() + " 2>/dev/null").c_str()) != 0)
     GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
-  for (const char* ranks : {"1", "2"}) {
-    const fs::path out = mnt / (std::string("run") + ranks);
-    const std::string cmd = std::string(HIBMPM_MPIEXEC) + " --oversubscribe -np " + ranks + " " + HIBMPM_EXE + " run " +
-                            shipped("channel.toml").string() + " --quiet --out " + out.string() +
-                            " --set grid.nodes=[4,4,17] --set output.field_every=1 --set output.checkpoint_every=1 "
-                            "--set solver.max_pseudo_iterations=20 --set time.max_steps=400 2>&1";
-    Result r{-1, {}};
-    FILE* p = popen(cmd.c_str(), "r");
-    ASSERT_NE(p, nullptr);
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-    const int status = pclose(p);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  for (int ranks : {1, 2}) {
+    const fs::path out = mnt / ("run" + std::to_string(ranks));
+    const Result r = run("run " + shipped("channel.toml").string() + " --quiet --out " + out.string() +
+                             " --set grid.nodes=[4,4,17] --set output.field_every=1 --set output.checkpoint_every=1 "
+                             "--set solver.max_pseudo_iterations=20 --set time.max_steps=400",
+                         ranks);
     EXPECT_EQ(r.code, 2) << ranks << " rank(s)\n" << r.output;
     EXPECT_NE(r.output.find("No space left on device"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(out.string()), std::string::npos) << r.output;  // names the file
