@@ -35,6 +35,16 @@ class SolidRun {
   SolidRun(const CaseFile& file, CaseConfig cfg, MPI_Comm comm)
       : file_(file), cfg_(std::move(cfg)), comm_(comm), root_(mpi_rank(comm) == 0), out_(cfg_.output.dir) {
     for (std::size_t i = 0; i < cfg_.bodies.size(); ++i) bodies_.push_back(make_body(cfg_.bodies[i]));
+    // Without sub-cycling a step beyond the solid's stable step would blow up: refuse it first.
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const double stable = bodies_[i].solver.stable_dt();
+      if (!bodies_[i].cfg.subcycling && cfg_.time.dt > stable)
+        throw InputError(
+            fmt::format("{}'time.dt' = {:.6g} s exceeds the stable step of body[{}] ('{}'), {:.6g} s, and "
+                        "'body[{}].mpm.subcycling' is false; set time.dt <= {:.6g} s or turn "
+                        "sub-cycling on",
+                        file_.where("time.dt"), cfg_.time.dt, i, bodies_[i].cfg.name, stable, i, stable));
+    }
     prepare_output_dir(out_, comm_);
     if (root_) write_file_atomic(out_ / kCaseCopyName, file_.resolved());
   }
@@ -59,7 +69,7 @@ class SolidRun {
       int sub = 0;
       for (auto& b : bodies_) {
         b.solver.set_pressure(pressure_at(b.cfg, t + cfg_.time.dt));  // the load of the step's end
-        sub = std::max(sub, b.solver.advance(cfg_.time.dt));
+        sub = std::max(sub, b.cfg.subcycling ? b.solver.advance(cfg_.time.dt) : step_unsubcycled(b, step, t));
       }
       ++step;
       substeps += sub;
@@ -115,6 +125,20 @@ class SolidRun {
     MpmSolver solver(mesh, law, b.density * b.thickness, model, prm);
     const double V0 = enclosed_volume(mesh.vertices, mesh.triangles);
     return Body{b, std::move(solver), mesh, b.radius, V0};
+  }
+
+  // One solid step of time.dt; the stable step shrinks as the body speeds up or its edges
+  // shorten, so a step beyond it ends the run (exit 3) before it can blow up.
+  int step_unsubcycled(Body& b, long long step, double t) {
+    const double stable = b.solver.stable_dt();
+    if (cfg_.time.dt > stable)
+      throw NumericalError(
+          fmt::format("step {} (t = {:.6g} s): 'time.dt' = {:.6g} s exceeds the stable step of body "
+                      "'{}', now {:.6g} s, with sub-cycling off; reduce time.dt or set "
+                      "body.mpm.subcycling = true",
+                      step + 1, t, cfg_.time.dt, b.cfg.name, stable));
+    b.solver.step(cfg_.time.dt);
+    return 1;
   }
 
   static double pressure_at(const BodyConfig& b, double t) {

@@ -116,6 +116,7 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     b.flip_ratio = f.number(at + ".mpm.flip_ratio");
     b.cfl = f.number(at + ".mpm.cfl");
     b.damping = f.number(at + ".mpm.damping");
+    b.subcycling = f.boolean(at + ".mpm.subcycling");
     b.pressure = f.number(at + ".load.pressure");
     b.ramp_time = f.number(at + ".load.ramp_time");
     for (std::size_t j = 0; j < i; ++j)

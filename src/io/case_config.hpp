@@ -112,6 +112,7 @@ struct BodyConfig {
   std::string law, membrane_model;
   double c1 = 0.0, c2 = 0.0, bulk_modulus = 0.0, thickness = 0.0, surface_modulus = 0.0;
   double cell_size = 0.0, flip_ratio = 0.99, cfl = 0.2, damping = 0.0;
+  bool subcycling = true;
   double pressure = 0.0, ramp_time = 0.0;
   /// Prescribed motion, or a body whose motion the coupling integrates (rigid, MPM, membrane).
   bool moving() const;

@@ -418,6 +418,26 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   }
 }
 
+// Sub-cycling off: a time step beyond the solid's stable step is refused before anything is
+// written (exit 2, naming both keys and the stable step); one that the body outgrows as it
+// speeds up ends the run with exit 3 at that step.
+TEST(Cli, SolidStepBeyondItsStableStepWithoutSubcyclingIsRefused) {
+  const fs::path out = scratch() / "no_subcycling";
+  fs::remove_all(out);
+  const std::string c = "run " + shipped("inflating_sphere.toml").string() + " --quiet --out " + out.string() +
+                        " --set body[0].mpm.subcycling=false";
+  Result r = run(c);
+  EXPECT_EQ(r.code, 2) << r.output;
+  for (const char* s : {"inflating_sphere.toml:", "'time.dt' = 0.05 s", "body[0].mpm.subcycling", "0.0145"})
+    EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = run(c +
+          " --set time.dt=0.0145 --set time.end=0.1 --set body[0].load.ramp_time=0.0"
+          " --set body[0].load.pressure=20.0");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("step 2 (t = 0.0145 s)"), std::string::npos) << r.output;
+}
+
 // Every body problem a case can have: exit 2 naming the key (and the file where there is one),
 // and no output folder.
 TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
