@@ -171,9 +171,41 @@ std::string orient_outward(SurfaceMesh& m, const SurfaceSource& src) {
       src.name, changed, nt, src.triangle_label(first_changed), inverted, ncomp);
 }
 
+void check_no_self_intersection(const SurfaceMesh& m, const SurfaceSource& src) {
+  const TriangleBins bins(m.vertices, m.triangles);
+  for (std::size_t ta = 0; ta < m.triangles.size(); ++ta) {
+    const Tri& A = m.triangles[ta];
+    const Vec3 &a0 = m.vertices[A[0]], &a1 = m.vertices[A[1]], &a2 = m.vertices[A[2]];
+    const Aabb& box = bins.triangle_box(int(ta));
+    int hit = -1;
+    bins.for_each_near(box.lo, box.hi, [&](int tb) {
+      if (hit >= 0 || tb <= int(ta) || !bins.triangle_box(tb).overlaps(box)) return;
+      const Tri& B = m.triangles[tb];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (A[i] == B[j]) return;  // neighbours meet at their common vertex or edge
+      const Vec3 &b0 = m.vertices[B[0]], &b1 = m.vertices[B[1]], &b2 = m.vertices[B[2]];
+      // Orientation volumes below a relative 1e-12 of the longer triangle's edge cubed are zero.
+      const double L = std::max(
+          {(a1 - a0).norm(), (a2 - a1).norm(), (a0 - a2).norm(), (b1 - b0).norm(), (b2 - b1).norm(), (b0 - b2).norm()});
+      const double eps = 1e-12 * L * L * L;
+      const Vec3* ea[3][2] = {{&a0, &a1}, {&a1, &a2}, {&a2, &a0}};
+      const Vec3* eb[3][2] = {{&b0, &b1}, {&b1, &b2}, {&b2, &b0}};
+      for (int e = 0; e < 3 && hit < 0; ++e)
+        if (segment_crosses_triangle(*ea[e][0], *ea[e][1], b0, b1, b2, eps) ||
+            segment_crosses_triangle(*eb[e][0], *eb[e][1], a0, a1, a2, eps))
+          hit = tb;
+    });
+    if (hit >= 0)
+      throw InputError(fmt::format("{}: the surface intersects itself: {} crosses {}", src.name,
+                                   src.triangle_label(int(ta)), src.triangle_label(hit)));
+  }
+}
+
 std::string validate_surface(NamedSurface& s) {
   check_triangles(s.mesh, s.source);
   check_closed_manifold(s.mesh, s.source);
+  check_no_self_intersection(s.mesh, s.source);
   return orient_outward(s.mesh, s.source);
 }
 

@@ -16,6 +16,11 @@ void check_triangles(const SurfaceMesh& m, const SurfaceSource& src);
 /// Every edge shared by exactly two triangles: no boundary edge (the surface is closed) and
 /// no non-manifold edge (three or more triangles).
 void check_closed_manifold(const SurfaceMesh& m, const SurfaceSource& src);
+/// No two triangles without a common vertex cross each other (an edge of one passing through
+/// the other's interior): a surface folded through itself, or two closed parts crossing, has
+/// no inside. Touching and coplanar contacts, and folds between triangles that share a vertex,
+/// are not detected.
+void check_no_self_intersection(const SurfaceMesh& m, const SurfaceSource& src);
 /// Makes the orientation consistent across every edge and the normals outward (positive
 /// enclosed volume per connected component). Returns a report of what was flipped, empty if
 /// nothing was. Requires a closed manifold mesh; throws if it is not orientable.

@@ -135,4 +135,18 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const V
   return closest_point_on_triangle(x, a, b, c).distance2 <= close;
 }
 
+namespace {
+// Six times the signed volume of the tetrahedron (a, b, c, d).
+double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return (b - a).cross(c - a).dot(d - a);
+}
+}  // namespace
+
+bool segment_crosses_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double eps) {
+  const double dp = orient(a, b, c, p), dq = orient(a, b, c, q);
+  if (!((dp > eps && dq < -eps) || (dp < -eps && dq > eps))) return false;
+  const double s1 = orient(p, q, a, b), s2 = orient(p, q, b, c), s3 = orient(p, q, c, a);
+  return (s1 > eps && s2 > eps && s3 > eps) || (s1 < -eps && s2 < -eps && s3 < -eps);
+}
+
 }  // namespace hibmpm

@@ -34,5 +34,9 @@ RayHit axis_ray_triangle(const Vec3& p, int axis, int sign, const Vec3& a, const
 /// Whether the closed segment [p, q] meets the closed triangle (a, b, c), coplanar overlaps
 /// included.
 bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c);
+/// Whether the open segment (p, q) crosses the open triangle (a, b, c) transversally at one
+/// point: every orientation involved is away from zero by more than `eps` (a volume), so
+/// touching, grazing and coplanar configurations do not count.
+bool segment_crosses_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, double eps);
 
 }  // namespace hibmpm

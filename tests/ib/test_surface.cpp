@@ -219,6 +219,26 @@ TEST(MeshChecks, NonManifoldEdge) {
   EXPECT_NE(msg.find("triangle 13 (line "), std::string::npos) << msg;
 }
 
+TEST(MeshChecks, SelfIntersection) {
+  // Two closed cubes crossing each other, written as one surface: closed and manifold, but
+  // with no inside. Named by file and both triangles with their lines.
+  SurfaceMesh m = box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
+  const SurfaceMesh b = box_surface(Vec3(0.37, 0.29, 0.23), Vec3(1.37, 1.29, 1.23), 2);
+  const int offset = int(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (Tri t : b.triangles) m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const auto path = scratch() / "crossing_cubes.stl";
+  write_stl_ascii(path, m);
+  NamedSurface s = read_surface(path);
+  const std::string msg = input_error([&] { validate_surface(s); });
+  EXPECT_NE(msg.find(path.string() + ": the surface intersects itself: triangle "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(line "), std::string::npos) << msg;
+  // Thin and concave closed shapes touch nothing: a plate 1e-4 thick, a torus, a tube.
+  for (SurfaceMesh ok : {box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1e-4), 3), torus_surface(1.0, 0.2, 48, 16),
+                         tube_surface(0.5, 0.52, 0.0, 1.0, 48, 4)})
+    EXPECT_NO_THROW(check_no_self_intersection(ok, SurfaceSource{"ok", {}}));
+}
+
 TEST(MeshChecks, DegenerateTriangles) {
   // Collinear vertices (zero area) in an OBJ: named by file, triangle and line.
   const auto path = scratch() / "degenerate.obj";
