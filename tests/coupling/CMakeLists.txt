@@ -1,3 +1,4 @@
 # FSI coupling: Aitken relaxation, released spheres accelerating with their added mass (explicit
-# and strongly coupled schemes, heavy and light bodies), 1 and 2 ranks.
-hibmpm_add_test(test_coupling_fsi SOURCES test_fsi.cpp RANKS 1 2 LABELS coupling)
+# and strongly coupled schemes, heavy and light bodies), 1 and 2 ranks; about a minute each, so
+# not in the sanitizer pass (the coupling runs there inside test_cli's settling sphere).
+hibmpm_add_test(test_coupling_fsi SOURCES test_fsi.cpp RANKS 1 2 LABELS coupling slow)

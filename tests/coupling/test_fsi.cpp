@@ -93,8 +93,14 @@ Release release_sphere(double density_ratio, CouplingScheme scheme) {
   return out;
 }
 
+// The heavy sphere with the strong scheme serves both tests.
+const Release& heavy_strong() {
+  static const Release r = release_sphere(8.0, CouplingScheme::strong);
+  return r;
+}
+
 TEST(RigidBodyCoupling, StrongAndExplicitSchemesAgreeOnAHeavySphere) {
-  const Release strong = release_sphere(8.0, CouplingScheme::strong);
+  const Release& strong = heavy_strong();
   const Release expl = release_sphere(8.0, CouplingScheme::explicit_staggered);
   EXPECT_TRUE(strong.converged);
   EXPECT_LE(strong.max_change, 1e-4);
@@ -107,7 +113,7 @@ TEST(RigidBodyCoupling, StrongAndExplicitSchemesAgreeOnAHeavySphere) {
 }
 
 TEST(RigidBodyCoupling, StrongCouplingLiftsALightSphereByTheSameAddedMass) {
-  const Release heavy = release_sphere(8.0, CouplingScheme::strong);
+  const Release& heavy = heavy_strong();
   const double added_mass = heavy.weight / heavy.acceleration - heavy.mass;
   const Release light = release_sphere(0.3, CouplingScheme::strong);
   EXPECT_TRUE(light.converged);
