@@ -273,7 +273,10 @@ class Run {
       const double target = std::log(cfg_.solver.rel_tol), now = drop > 0 ? std::log(drop) : target;
       progress.update(total_pseudo_, sim_time(), std::max(double(total_pseudo_) / budget, now / target),
                       fmt::format("res {:.2e} (drop {:.1e})  div {:.1e}", last.residual, drop, last.divergence));
-      if (drop <= cfg_.solver.rel_tol && last.divergence <= cfg_.solver.div_tol) {
+      // Converged by the relative drop, or by the solver's own test (the absolute residual
+      // tolerance solver.abs_tol), which ends a chunk before its first iteration: without this
+      // the loop would append the same row for ever.
+      if ((drop <= cfg_.solver.rel_tol && last.divergence <= cfg_.solver.div_tol) || last.converged) {
         last.converged = true;
         return "converged";
       }

@@ -438,6 +438,21 @@ TEST(Cli, SolidStepBeyondItsStableStepWithoutSubcyclingIsRefused) {
   EXPECT_NE(r.output.find("step 2 (t = 0.0145 s)"), std::string::npos) << r.output;
 }
 
+// A steady run that meets the absolute residual tolerance (solver.abs_tol) before the relative
+// drop stops there as converged (it once appended the same row for ever).
+TEST(Cli, SteadyRunStopsAtTheAbsoluteResidualTolerance) {
+  const fs::path out = scratch() / "abs_tol";
+  fs::remove_all(out);
+  const Result r = run("run " + shipped("demo.toml").string() + " --quiet --out " + out.string() +
+                       " --set grid.nodes=[17,17,17] --set solver.abs_tol=1e-3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"converged\""), std::string::npos);
+  const auto residual = csv_column(out / "series.csv", "residual");
+  ASSERT_FALSE(residual.empty());
+  EXPECT_LT(residual.back(), 1e-3);
+  EXPECT_LE(residual.size(), 4u);  // chunks of 50 pseudo iterations, no repeated rows
+}
+
 // Every body problem a case can have: exit 2 naming the key (and the file where there is one),
 // and no output folder.
 TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
