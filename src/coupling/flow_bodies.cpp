@@ -162,6 +162,10 @@ FreeRigidBody FlowBodies::free_body(const BodyConfig& b, int index, const Surfac
 void FlowBodies::update(FluidSolver& solver, double t) {
   if (!bodies_) return;
   bodies_->update(solver, t);
+  record_update();
+}
+
+void FlowBodies::record_update() {
   const BodyUpdateStats& st = bodies_->stats();
   update_seconds_ += st.seconds;
   ++updates_;
@@ -175,11 +179,7 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
     return solver.step(dt);
   }
   last_coupling_ = coupling_->step(solver, dt);
-  const BodyUpdateStats& st = bodies_->stats();
-  update_seconds_ += st.seconds;
-  ++updates_;
-  fresh_nodes_ += st.classification.fresh_nodes;
-  fresh_forced_ += st.classification.fresh_forced;
+  record_update();  // the last placement of the step, the one the bodies keep
   coupling_solves_ += last_coupling_.iterations;
   ++coupling_steps_;
   coupling_unconverged_ += !last_coupling_.converged;

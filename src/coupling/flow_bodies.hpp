@@ -73,6 +73,8 @@ class FlowBodies {
 
  private:
   Scaling scale_;
+  /// Adds the last ImmersedBodies update to the summary's counters.
+  void record_update();
   FreeRigidBody free_body(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density) const;
 
   std::vector<std::string> names_, notes_;

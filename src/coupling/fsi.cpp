@@ -21,6 +21,13 @@ double AitkenRelaxation::factor(const std::vector<double>& r) {
   return omega_;
 }
 
+struct RigidBodyCoupling::SavedLevels {
+  explicit SavedLevels(const Grid& g) : n(g, "fsi_n_"), nm1(g, "fsi_nm1_"), guess(g, "fsi_guess_") {}
+  FlowState n, nm1, guess;
+};
+
+RigidBodyCoupling::~RigidBodyCoupling() = default;
+
 RigidBodyCoupling::RigidBodyCoupling(ImmersedBodies& ib, std::vector<FreeRigidBody> bodies, const Vec3& gravity,
                                      const CouplingOptions& opt)
     : ib_(ib),
@@ -127,8 +134,8 @@ CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
     for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * w_n[i] - previous_[i];
   // Level n and n-1 of the fluid, to restart every sub-iteration from (the last iterate is
   // kept as the initial guess of the next: it is closer than the extrapolation from n).
-  const Grid& grid = solver.grid();
-  FlowState qn(grid, "fsi_n_"), qnm1(grid, "fsi_nm1_"), guess(grid, "fsi_guess_");
+  if (!saved_) saved_ = std::make_unique<SavedLevels>(solver.grid());
+  FlowState &qn = saved_->n, &qnm1 = saved_->nm1, &guess = saved_->guess;
   qn.copy_from(solver.level_n());
   qnm1.copy_from(solver.level_nm1());
   const FluidHistory history = solver.history();

@@ -15,7 +15,7 @@
 // Now: rigid bodies (6-DOF, solid/rigid_body.hpp) driven by the force of the discrete momentum
 // balance and the torque of the surface tractions (NUMERICS §2.11), with their net weight
 // (m - rho_f V) g, the fluid solving for the dynamic pressure.
-#include <optional>
+#include <memory>
 #include <vector>
 
 #include "fluid/solver.hpp"
@@ -75,6 +75,7 @@ class RigidBodyCoupling {
  public:
   RigidBodyCoupling(ImmersedBodies& ib, std::vector<FreeRigidBody> bodies, const Vec3& gravity,
                     const CouplingOptions& opt);
+  ~RigidBodyCoupling();
 
   /// Places the free bodies at their current state (call before the first update of ib).
   void place_bodies();
@@ -100,7 +101,10 @@ class RigidBodyCoupling {
   std::vector<double> stacked(const std::vector<Wrench>& w) const;
   double weight_scale() const;
 
+  struct SavedLevels;  // the fluid's levels n and n-1 and the last iterate (strong scheme)
+
   ImmersedBodies& ib_;
+  std::unique_ptr<SavedLevels> saved_;  // allocated at the first strong step
   std::vector<FreeRigidBody> bodies_;
   std::vector<Wrench> wrench_;
   std::vector<double> previous_;  // stacked wrench of the step before (predictor), empty at first
