@@ -133,8 +133,7 @@ void ImmersedBodies::update(FluidSolver& solver, double t) {
 void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes) {
   const std::size_t n = surfaces_.size();
   members_.assign(n, {});
-  for (const IbNode& node : ib_nodes)
-    members_[node.body].push_back(grid_.offset(node.ijk[0], node.ijk[1], node.ijk[2]));
+  for (const IbNode& node : ib_nodes) members_[node.body].push_back(node.ijk);
   std::vector<Aabb> boxes;
   for (const SurfaceMesh& m : surfaces_) boxes.push_back(bounding_box(m.vertices));
   for_each(grid_.owned(), [&](int i, int j, int k) {
@@ -150,8 +149,38 @@ void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNo
         const double w = winding_number(surfaces_[b].vertices, surfaces_[b].triangles, x);
         if (w > best) best = w, body = int(b);
       }
-    if (body >= 0) members_[body].push_back(grid_.offset(i, j, k));
+    if (body >= 0) members_[body].push_back({i, j, k});
   });
+}
+
+// Momentum the set's moving boundary sweeps up: the member set follows the body through the fixed
+// grid, so its contents gain rho u (V_b . S) per face on top of the face fluxes (Reynolds
+// transport; S outward from the set, V_b the body's velocity at the face, u the face average).
+// Without it the balance is the force on a set at rest: a sphere translating at Re 20, d/h 8,
+// felt 27 % less drag than the same sphere in a stream (tests/ib/test_immersed_bodies.cpp).
+Vec3 ImmersedBodies::swept_momentum(const FluidSolver& solver, int body) const {
+  const Metrics& m = solver.metrics();
+  const NodeFlags& flags = solver.flags();
+  const FlowState& q = solver.state();
+  const BodyField& velocity = recon_->kinematics().velocity;
+  Vec3 sum = Vec3::Zero();
+  for (const Int3& p : members_[body]) {
+    const std::ptrdiff_t o = grid_.offset(p[0], p[1], p[2]);
+    for (int l = 0; l < 3; ++l)
+      for (int side : {-1, 1}) {
+        Int3 nb = p;
+        nb[l] += side;
+        const NodeKind kind = flags(nb[0], nb[1], nb[2]);
+        if (kind == NodeKind::ib || kind == NodeKind::solid || kind == NodeKind::exterior) continue;
+        const std::ptrdiff_t on = grid_.offset(nb[0], nb[1], nb[2]), face = side > 0 ? o : on;
+        const Vec3 s(side * m.face_area[l][0].data()[face], side * m.face_area[l][1].data()[face],
+                     side * m.face_area[l][2].data()[face]);
+        const Vec3 u(0.5 * (q[1].data()[o] + q[1].data()[on]), 0.5 * (q[2].data()[o] + q[2].data()[on]),
+                     0.5 * (q[3].data()[o] + q[3].data()[on]));
+        sum += u * velocity(body, 0.5 * (grid_.x(p[0], p[1], p[2]) + grid_.x(nb[0], nb[1], nb[2]))).dot(s);
+      }
+  }
+  return sum;
 }
 
 std::vector<Vec3> ImmersedBodies::momentum_forces(const FluidSolver& solver) const {
@@ -159,9 +188,12 @@ std::vector<Vec3> ImmersedBodies::momentum_forces(const FluidSolver& solver) con
   solver.flux_sums(*flux_);
   std::vector<double> sum(3 * surfaces_.size(), 0.0);
   // Net flux out of the set = -(flux into it) = minus the force on its contents.
-  for (std::size_t b = 0; b < surfaces_.size(); ++b)
-    for (std::ptrdiff_t o : members_[b])
-      for (int d = 0; d < 3; ++d) sum[3 * b + d] -= (*flux_)[1 + d].data()[o];
+  for (std::size_t b = 0; b < surfaces_.size(); ++b) {
+    for (const Int3& p : members_[b])
+      for (int d = 0; d < 3; ++d) sum[3 * b + d] -= (*flux_)[1 + d](p[0], p[1], p[2]);
+    const Vec3 swept = swept_momentum(solver, int(b));
+    for (int d = 0; d < 3; ++d) sum[3 * b + d] += swept[d];
+  }
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, grid_.comm());
   std::vector<Vec3> f(surfaces_.size());
   for (std::size_t b = 0; b < f.size(); ++b) f[b] = Vec3(sum[3 * b], sum[3 * b + 1], sum[3 * b + 2]);

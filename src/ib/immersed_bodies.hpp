@@ -95,13 +95,16 @@ class ImmersedBodies {
   SurfaceTraction traction(const FluidSolver& solver, int body) const;
   /// Force of the fluid on every body from the discrete momentum balance (NUMERICS §2.11): the
   /// net momentum flux (convective, pressure, viscous, dissipative) from the fluid nodes into
-  /// the body's IB and solid nodes. It is what the discrete fluid equations exchange with the
-  /// body and the IB layer, whose values the reconstruction sets (docs/immersed-boundary.md:
-  /// why the layer's own momentum is left out). Collective.
+  /// the body's IB and solid nodes, plus the momentum that set sweeps up as it moves with the
+  /// body (swept_momentum). It is what the discrete fluid equations exchange with the body and
+  /// the IB layer, whose values the reconstruction sets (docs/immersed-boundary.md: why the
+  /// layer's own momentum is left out). Collective.
   std::vector<Vec3> momentum_forces(const FluidSolver& solver) const;
 
  private:
   void assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes);
+  /// Sum over the faces between body b's set and the fluid of u_face (V_b . S_face), owned part.
+  Vec3 swept_momentum(const FluidSolver& solver, int body) const;
 
   const Grid& grid_;
   std::vector<SurfaceMesh> at_rest_, surfaces_;
@@ -114,7 +117,7 @@ class ImmersedBodies {
   BodyUpdateStats stats_;
   double time_ = 0.0;
   // Owned-node offsets of the IB and solid nodes of every body (the balance set).
-  std::vector<std::vector<std::ptrdiff_t>> members_;
+  std::vector<std::vector<Int3>> members_;
   mutable std::unique_ptr<FlowState> flux_;
 };
 

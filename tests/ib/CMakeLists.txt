@@ -9,3 +9,6 @@ hibmpm_add_test(test_ib_reconstruction SOURCES test_reconstruction.cpp RANKS 1 2
 hibmpm_add_test(test_ib_couette SOURCES test_couette_ib.cpp LABELS ib slow)
 # Moving bodies: prescribed placement, uncovered nodes start as IB nodes (1 and 2 ranks).
 hibmpm_add_test(test_ib_immersed_bodies SOURCES test_immersed_bodies.cpp RANKS 1 2 LABELS ib)
+# Galilean invariance of the balance force: a sphere translating through fluid at rest keeps the
+# drag of the same sphere in a stream (1 and 2 ranks, ~2 min each).
+hibmpm_add_test(test_ib_moving_body_force SOURCES test_moving_body_force.cpp RANKS 1 2 LABELS ib slow)
