@@ -1,17 +1,21 @@
-// Performance probe of the immersed-boundary geometry: one search + classification (spatial
-// index rebuilt, near-node search of Eq. 24, normal-sign/ray-parity side tests, flood fill of
-// far nodes, IB-node closest points, flag exchange), as called every step for a moving or
-// deforming body, against the triangle count (about 1000, 4000, 16000: icospheres of 980,
-// 3920, 15680 triangles) and the grid size (64^3, 96^3). Sphere of diameter 0.6 in the unit
-// cube, on a Cartesian grid with interior nodes moved by up to 20% of the spacing.
+// Performance probe of the immersed-boundary update, as done every step for a moving or deforming
+// body: one search + classification (spatial index rebuilt, near-node search of Eq. 24,
+// normal-sign/ray-parity side tests, flood fill of far nodes, IB-node closest points, flag
+// exchange), the reconstruction stencils of the IB nodes (probe points along the normal, host
+// cells, fallbacks) and one application of them to a flow state, against the triangle count (about 1000, 4000, 16000:
+// icospheres of 980, 3920, 15680 triangles) and the grid size (64^3, 96^3). Sphere of diameter 0.6 in the unit cube, on
+// a Cartesian grid with interior nodes moved by up to 20% of the spacing.
 #include <fmt/format.h>
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include "bench_probes.hpp"
 #include "fluid/flags.hpp"
+#include "fluid/state.hpp"
 #include "ib/classification.hpp"
+#include "ib/reconstruction.hpp"
 
 namespace hibmpm {
 namespace {
@@ -27,8 +31,8 @@ double jitter(int i, int j, int k, int c) {
 
 const bool ib_probe = register_bench(
     {"ib_classification",
-     "IB search + fluid/IB/solid classification of a sphere (980, 3920, 15680 triangles) on perturbed 64^3 and "
-     "96^3 grids",
+     "IB update of a sphere (980, 3920, 15680 triangles) on perturbed 64^3 and 96^3 grids: search + "
+     "fluid/IB/solid classification, reconstruction stencils, one application",
      [](MPI_Comm comm) {
        BenchNumbers out;
        for (int n : {64, 96}) {
@@ -58,6 +62,14 @@ const bool ib_probe = register_bench(
            out.emplace_back(fmt::format("ib_classify_s_tri{}_grid{}", m, n), t);
            out.emplace_back(fmt::format("ib_nodes_tri{}_grid{}", m, n), double(r.stats.ib_nodes));
            out.emplace_back(fmt::format("ib_near_nodes_tri{}_grid{}", m, n), double(r.stats.near_nodes));
+           std::unique_ptr<IbReconstruction> rec;
+           out.emplace_back(fmt::format("ib_reconstruct_s_tri{}_grid{}", m, n), median_seconds(comm, 5, [&] {
+                              rec = std::make_unique<IbReconstruction>(grid, flags, body, r.ib_nodes);
+                            }));
+           rec->set_kinematics(rigid_fields({RigidMotion{}}));
+           FlowState q(grid, "bench_q_");
+           out.emplace_back(fmt::format("ib_apply_s_tri{}_grid{}", m, n),
+                            median_seconds(comm, 5, [&] { rec->apply(q); }));
          }
        }
        return out;

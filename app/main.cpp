@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -57,9 +58,16 @@ int cmd_keys(bool markdown) {
   return kExitOk;
 }
 
-int cmd_bench(bool json) {
+int cmd_bench(bool json, const std::vector<std::string>& names) {
+  for (const std::string& name : names)
+    if (std::none_of(bench_probes().begin(), bench_probes().end(), [&](const auto& p) { return p.name == name; })) {
+      std::string known;
+      for (const auto& p : bench_probes()) known += (known.empty() ? "" : ", ") + p.name;
+      throw InputError(fmt::format("bench: no probe named '{}' (probes: {})", name, known));
+    }
   Json out = Json::object();
   for (const auto& p : bench_probes()) {
+    if (!names.empty() && std::find(names.begin(), names.end(), p.name) == names.end()) continue;
     if (is_root() && !json) fmt::print(stderr, "bench {}: {}\n", p.name, p.description);
     for (const auto& [key, value] : p.run(PETSC_COMM_WORLD)) {
       out[key] = value;
@@ -107,6 +115,8 @@ int main(int argc, char** argv) {
 
   auto* bench = app.add_subcommand("bench", "Run the performance probes");
   bench->add_flag("--json", json, "Print the numbers as one JSON object");
+  std::vector<std::string> bench_names;
+  bench->add_option("probes", bench_names, "Probes to run (default: all)");
 
   auto* keys = app.add_subcommand("keys", "List every case-file key with type, unit and default");
   keys->add_flag("--markdown", markdown, "As the rows of docs/case-reference.md");
@@ -133,7 +143,7 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(case_file, sets);
     if (*validate) return run_validation(validate_cases, full ? ValidationMode::full : ValidationMode::quick,
                                          validate_out, PETSC_COMM_WORLD);
-    if (*bench) return cmd_bench(json);
+    if (*bench) return cmd_bench(json, bench_names);
     if (*keys) return cmd_keys(markdown);
   } catch (const InputError& e) {
     print_error("error", e.what());

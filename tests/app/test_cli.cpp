@@ -128,6 +128,9 @@ TEST(Cli, UnknownOptionAndMissingFileExit2) {
   EXPECT_EQ(run("check /nonexistent/case.toml").code, 2);
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("--help").code, 0);
+  const Result b = run("bench no_such_probe");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.output.find("no probe named 'no_such_probe' (probes: grid"), std::string::npos) << b.output;
 }
 
 TEST(Cli, BadInputWritesNothing) {
