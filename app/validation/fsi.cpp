@@ -43,10 +43,10 @@ ValidationResult run_tencate(const ValidationContext& ctx, const Experiment& e) 
   opt.case_file = case_file.string();
   opt.out_dir = run_dir.string();
   opt.quiet = true;
-  // Full: the paper's uniform 1 mm grid. Quick: the shipped band grid, coarsened to d/h ~ 7.
+  // Full: the paper's uniform 1 mm grid. Quick: the shipped band grid coarsened to 2.3 mm (d/h 6.5) in the band.
   opt.overrides =
       full ? std::vector<std::string>{"grid.nodes=[101,101,161]", "grid.stretch=[\"none\",\"none\",\"none\"]"}
-           : std::vector<std::string>{"grid.nodes=[25,25,69]", "body[0].triangles=1000"};
+           : std::vector<std::string>{"grid.nodes=[33,33,69]", "body[0].triangles=1000"};
   const auto t0 = std::chrono::steady_clock::now();
   std::string failure;
   try {
@@ -75,7 +75,7 @@ ValidationResult run_tencate(const ValidationContext& ctx, const Experiment& e) 
   solves /= double(sim[2].size());
   const std::string grid =
       fmt::format("{}, {} steps, {:.2f} fluid solves per step, {:.0f} s wall",
-                  full ? "101x101x161 uniform (d/h 15)" : "25x25x69 band (d/h ~7)", t.size(), solves, wall);
+                  full ? "101x101x161 uniform (d/h 15)" : "33x33x69 band (2.3 mm: d/h 6.5)", t.size(), solves, wall);
   r.rows.push_back(
       {"terminal_rel_err", std::fabs(u_max_sim / u_max_exp - 1.0), 0.0, full ? 0.04 : 0.10, Sense::at_most, grid});
   r.rows.push_back({"rms_err", rms, 0.0, full ? 0.05 : 0.10, Sense::at_most, grid});
@@ -102,7 +102,7 @@ ValidationResult run_tencate(const ValidationContext& ctx, const Experiment& e) 
       "mm tank of silicone oil (cases/tencate_E{}.toml), rigid body strongly coupled to the fluid (Aitken), force "
       "from the discrete momentum balance, net weight (rho_s - rho_f) V g. terminal_rel_err compares the largest "
       "settling speed with the experiment's, rms_err is the RMS difference of u(t) at the experimental times "
-      "divided by the experimental maximum. Quick: the shipped band grid coarsened to 25x25x69, bounds 10%. {}{}",
+      "divided by the experimental maximum. Quick: the shipped band grid coarsened to 33x33x69 (2.3 mm in the band, d/h 6.5), bounds 10%. {}{}",
       e.number,
       covered < int(exp[0].size()) ? fmt::format("The run ended at t = {:.3f} s, before the record's end: the RMS "
                                                  "covers {} of {} points. ",
