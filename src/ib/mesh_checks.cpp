@@ -45,6 +45,45 @@ std::string list_triangles(const SurfaceSource& src, const std::vector<int>& tri
   return s;
 }
 
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+// Every edge has two triangles here. The triangles around a vertex must form one fan, linked
+// through the edges at the vertex; two fans (cubes touching at a corner) leave the inside
+// ambiguous there, which the edge checks and the intersection test (it skips triangles with a
+// common vertex) do not see. Union-find over the triangle corners.
+void check_manifold_vertices(const SurfaceMesh& m, const SurfaceSource& src,
+                             const std::unordered_map<std::uint64_t, EdgeUse>& edges) {
+  const std::size_t nt = m.triangles.size();
+  std::vector<int> parent(3 * nt);
+  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = int(c);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) {
+      const int v = m.triangles[t][e], w = m.triangles[t][(e + 1) % 3];
+      const EdgeUse& use = edges.at(edge_key(v, w));
+      const int other = use.tris[0] == int(t) ? use.tris[1] : use.tris[0];
+      for (int f = 0; f < 3; ++f)
+        if (m.triangles[other][f] == v) parent[find_root(parent, 3 * int(t) + e)] = find_root(parent, 3 * other + f);
+    }
+  // For every vertex, its first corner and the first corner in another fan.
+  std::vector<int> first(m.vertices.size(), -1), other(m.vertices.size(), -1);
+  for (std::size_t c = 0; c < parent.size(); ++c) {
+    const int v = m.triangles[c / 3][c % 3];
+    if (first[v] < 0)
+      first[v] = int(c);
+    else if (other[v] < 0 && find_root(parent, int(c)) != find_root(parent, first[v]))
+      other[v] = int(c);
+  }
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    if (other[v] >= 0)
+      throw InputError(
+          fmt::format("{}: non-manifold vertex: the triangles around vertex {} form separate fans that meet only there "
+                      "(e.g. {} and {}); the surface touches itself at that point",
+                      src.name, v + 1, src.triangle_label(first[v] / 3), src.triangle_label(other[v] / 3)));
+}
+
 }  // namespace
 
 void check_triangles(const SurfaceMesh& m, const SurfaceSource& src) {
@@ -99,6 +138,7 @@ void check_closed_manifold(const SurfaceMesh& m, const SurfaceSource& src) {
                     "the first between vertices {} and {} of {}",
                     src.name, open.size(), a, b, src.triangle_label(use->tris[0])));
   }
+  check_manifold_vertices(m, src, edges);
 }
 
 std::string orient_outward(SurfaceMesh& m, const SurfaceSource& src) {

@@ -219,6 +219,27 @@ TEST(MeshChecks, NonManifoldEdge) {
   EXPECT_NE(msg.find("triangle 13 (line "), std::string::npos) << msg;
 }
 
+TEST(MeshChecks, NonManifoldVertex) {
+  // Two cubes touching at one corner, written as one STL (the reader welds the common corner):
+  // closed, every edge shared by two triangles, nothing crosses, but the corner joins two fans.
+  SurfaceMesh m = box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 1);
+  const SurfaceMesh b = box_surface(Vec3(1, 1, 1), Vec3(2, 2, 2), 1);
+  const int offset = int(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (Tri t : b.triangles) m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const auto path = scratch() / "touching_cubes.stl";
+  write_stl_ascii(path, m);
+  NamedSurface s = read_surface(path);
+  ASSERT_EQ(s.mesh.vertices.size(), m.vertices.size() - 1);
+  const std::string msg = input_error([&] { validate_surface(s); });
+  EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("non-manifold vertex: the triangles around vertex"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(line "), std::string::npos) << msg;
+  // One cube alone passes.
+  NamedSurface one{box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 2), {"cube", {}}};
+  EXPECT_NO_THROW(validate_surface(one));
+}
+
 TEST(MeshChecks, SelfIntersection) {
   // Two closed cubes crossing each other, written as one surface: closed and manifold, but
   // with no inside. Named by file and both triangles with their lines.
