@@ -128,6 +128,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   const Aabb box = near.grown(0.1 * (near.hi - near.lo).maxCoeff());
   const double h = spacing_near(grid, box);
   h_near_ = h;
+  wall_gap_ = c.coupling.wall_gap * h;
   ImmersedBodiesOptions opt;
   opt.reconstruction.profile =
       c.ib.profile == "linear" ? ReconstructionOptions::Profile::linear : ReconstructionOptions::Profile::quadratic;
@@ -183,16 +184,18 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
   coupling_solves_ += last_coupling_.iterations;
   ++coupling_steps_;
   coupling_unconverged_ += !last_coupling_.converged;
-  // Without a contact model a body that comes within a cell of the domain boundary ends the run.
+  // Without a contact model a body that comes within wall_gap spacings of the domain boundary ends
+  // the run: closer, the probes of its IB nodes facing the wall (up to one spacing to the node and
+  // two beyond it) leave the fluid, and the ten Cate runs blew up at gaps of 2.0-2.4 spacings.
   for (int k = 0; k < coupling_->count() && stop_reason_.empty(); ++k) {
     const FreeRigidBody& f = coupling_->body(k);
     const Aabb box = bounding_box(bodies_->surfaces()[f.ib_index].vertices);
-    if ((box.lo.array() - h_near_ <= domain_.lo.array()).any() ||
-        (box.hi.array() + h_near_ >= domain_.hi.array()).any())
+    if ((box.lo.array() - wall_gap_ <= domain_.lo.array()).any() ||
+        (box.hi.array() + wall_gap_ >= domain_.hi.array()).any())
       stop_reason_ = fmt::format(
-          "stopped: body '{}' came within a grid spacing of the domain boundary at t = {:.6g} s (centre ({:.4g}, "
-          "{:.4g}, {:.4g}) m; there is no contact model)",
-          names_[f.ib_index], solver.time() * scale_.time(), f.body.centre()[0] * scale_.length,
+          "stopped: body '{}' came within {:.3g} grid spacings (coupling.wall_gap) of the domain boundary at t = "
+          "{:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m; there is no contact model)",
+          names_[f.ib_index], wall_gap_ / h_near_, solver.time() * scale_.time(), f.body.centre()[0] * scale_.length,
           f.body.centre()[1] * scale_.length, f.body.centre()[2] * scale_.length);
   }
   return last_coupling_.fluid;

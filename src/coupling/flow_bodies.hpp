@@ -50,7 +50,7 @@ class FlowBodies {
   /// advanced with the fluid by the coupling (case [coupling]). Collective; throws
   /// NumericalError when the fluid blows up.
   StepReport advance(FluidSolver& solver, double dt);
-  /// Non-empty once a rigid body came within a grid spacing of the domain boundary: the run
+  /// Non-empty once a rigid body came within coupling.wall_gap spacings of the domain boundary: the run
   /// ends there (no contact model yet).
   const std::string& stop_reason() const { return stop_reason_; }
   /// Restart support of the coupled bodies (empty without them). restore() places them.
@@ -85,6 +85,7 @@ class FlowBodies {
   long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;
   Aabb domain_;        // of the grid nodes (reference units): a rigid body must stay inside
   double h_near_ = 0;  // longest grid edge near the bodies at t = 0
+  double wall_gap_ = 0;  // coupling.wall_gap in reference units
   std::string stop_reason_;
   std::vector<SurfaceTraction> traction_;
   std::vector<Vec3> force_;  // momentum balance

@@ -353,7 +353,8 @@ CaseConfig build_case_config(const CaseFile& f) {
           f.string("immersed_boundary.volume_flux_correction")};
   c.coupling = {f.string("coupling.scheme"),     f.number("coupling.tolerance"),
                 f.number("coupling.relaxation"), int(f.integer("coupling.max_iterations")),
-                f.boolean("coupling.aitken"),    f.boolean("coupling.predictor")};
+                f.boolean("coupling.aitken"),    f.boolean("coupling.predictor"),
+                f.number("coupling.wall_gap")};
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     if (c.time.steady && c.bodies[b].moving())
       ck.fail(f.where(fmt::format("body[{}].model", b)),

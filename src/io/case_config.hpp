@@ -76,6 +76,7 @@ struct CouplingConfig {
   double tolerance = 1e-4, relaxation = 0.5;
   int max_iterations = 20;
   bool aitken = true, predictor = true;
+  double wall_gap = 3.0;  // grid spacings
 };
 
 struct TimeConfig {

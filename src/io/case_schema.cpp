@@ -344,6 +344,11 @@ std::vector<KeySpec> build_keys() {
   k.push_back(key("coupling.aitken", T::boolean, "-", "true", "Aitken update of the relaxation factor."));
   k.push_back(key("coupling.predictor", T::boolean, "-", "true",
                   "Strong scheme: start a step from the force extrapolated from the last two steps."));
+  k.push_back(at_least(key("coupling.wall_gap", T::number, "-", "3.0",
+                           "A free body that comes within this many grid spacings of the domain boundary ends "
+                           "the run (no contact model; the IB nodes facing the wall need about three spacings "
+                           "of fluid for their probes)."),
+                       0.0));
 
   // [output]
   k.push_back(key("output.dir", T::string, "-", "\"\"", "Output folder; empty = `out/<case.name>/`."));
