@@ -419,6 +419,18 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
     EXPECT_NEAR(z2[n], z1[n], 1e-10 * std::fabs(z1[n])) << n;
     EXPECT_NEAR(w2[n], vz[n], 1e-10 * std::fabs(vz[n])) << n;
   }
+
+  // Without a contact model the run ends cleanly once the body is within coupling.wall_gap grid
+  // spacings of the boundary: the lid is 25 mm above the sphere, far more than 1 spacing, far less than 20.
+  const fs::path gap = scratch() / "settling_gap";
+  fs::remove_all(gap);
+  r = run("run " + c + " --quiet --out " + gap.string() + opts + " --set time.max_steps=6 --set coupling.wall_gap=20");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(csv_column(gap / "series.csv", "time").size(), 1u);
+  const std::string status = slurp(gap / "summary.json");
+  EXPECT_NE(status.find("came within 20 grid spacings (coupling.wall_gap) of the domain boundary"), std::string::npos)
+      << status;
+  EXPECT_TRUE(fs::exists(gap / "checkpoint.bin"));
 }
 
 // Sub-cycling off: a time step beyond the solid's stable step is refused before anything is
