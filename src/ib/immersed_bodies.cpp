@@ -157,7 +157,7 @@ void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNo
 // grid, so its contents gain rho u (V_b . S) per face on top of the face fluxes (Reynolds
 // transport; S outward from the set, V_b the body's velocity at the face, u the face average).
 // Without it the balance is the force on a set at rest: a sphere translating at Re 20, d/h 8,
-// felt 27 % less drag than the same sphere in a stream (tests/ib/test_immersed_bodies.cpp).
+// felt 27 % less drag than the same sphere in a stream (tests/ib/test_moving_body_force.cpp).
 Vec3 ImmersedBodies::swept_momentum(const FluidSolver& solver, int body) const {
   const Metrics& m = solver.metrics();
   const NodeFlags& flags = solver.flags();

@@ -64,8 +64,11 @@ void check_manifold_vertices(const SurfaceMesh& m, const SurfaceSource& src,
       const int v = m.triangles[t][e], w = m.triangles[t][(e + 1) % 3];
       const EdgeUse& use = edges.at(edge_key(v, w));
       const int other = use.tris[0] == int(t) ? use.tris[1] : use.tris[0];
-      for (int f = 0; f < 3; ++f)
-        if (m.triangles[other][f] == v) parent[find_root(parent, 3 * int(t) + e)] = find_root(parent, 3 * other + f);
+      // Link both ends: the orientation is not yet made consistent when this runs.
+      for (int end : {e, (e + 1) % 3})
+        for (int f = 0; f < 3; ++f)
+          if (m.triangles[other][f] == m.triangles[t][end])
+            parent[find_root(parent, 3 * int(t) + end)] = find_root(parent, 3 * other + f);
     }
   // For every vertex, its first corner and the first corner in another fan.
   std::vector<int> first(m.vertices.size(), -1), other(m.vertices.size(), -1);

@@ -203,6 +203,14 @@ TEST(MeshChecks, OpenBox) {
   EXPECT_NE(msg.find("(line "), std::string::npos) << msg;
 }
 
+// Two surfaces as one mesh (b's vertices renumbered after a's), for the checks of a whole file.
+SurfaceMesh joined(SurfaceMesh a, const SurfaceMesh& b) {
+  const int offset = int(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (Tri t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return a;
+}
+
 TEST(MeshChecks, NonManifoldEdge) {
   SurfaceMesh m = box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 1);
   // A fin on the edge between the first triangle's first two vertices: three triangles there.
@@ -222,11 +230,8 @@ TEST(MeshChecks, NonManifoldEdge) {
 TEST(MeshChecks, NonManifoldVertex) {
   // Two cubes touching at one corner, written as one STL (the reader welds the common corner):
   // closed, every edge shared by two triangles, nothing crosses, but the corner joins two fans.
-  SurfaceMesh m = box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 1);
-  const SurfaceMesh b = box_surface(Vec3(1, 1, 1), Vec3(2, 2, 2), 1);
-  const int offset = int(m.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Tri t : b.triangles) m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const SurfaceMesh m =
+      joined(box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 1), box_surface(Vec3(1, 1, 1), Vec3(2, 2, 2), 1));
   const auto path = scratch() / "touching_cubes.stl";
   write_stl_ascii(path, m);
   NamedSurface s = read_surface(path);
@@ -235,19 +240,19 @@ TEST(MeshChecks, NonManifoldVertex) {
   EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("non-manifold vertex: the triangles around vertex"), std::string::npos) << msg;
   EXPECT_NE(msg.find("(line "), std::string::npos) << msg;
-  // One cube alone passes.
+  // One cube alone passes, also with every triangle at a corner inside out (the orientation is
+  // repaired after the check, so the fans must not depend on it).
   NamedSurface one{box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 2), {"cube", {}}};
+  for (Tri& t : one.mesh.triangles)
+    if (t[0] == 0 || t[1] == 0 || t[2] == 0) std::swap(t[1], t[2]);
   EXPECT_NO_THROW(validate_surface(one));
 }
 
 TEST(MeshChecks, SelfIntersection) {
   // Two closed cubes crossing each other, written as one surface: closed and manifold, but
   // with no inside. Named by file and both triangles with their lines.
-  SurfaceMesh m = box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
-  const SurfaceMesh b = box_surface(Vec3(0.37, 0.29, 0.23), Vec3(1.37, 1.29, 1.23), 2);
-  const int offset = int(m.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (Tri t : b.triangles) m.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const SurfaceMesh m = joined(box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 2),
+                               box_surface(Vec3(0.37, 0.29, 0.23), Vec3(1.37, 1.29, 1.23), 2));
   const auto path = scratch() / "crossing_cubes.stl";
   write_stl_ascii(path, m);
   NamedSurface s = read_surface(path);
