@@ -14,6 +14,14 @@ option(HIBMPM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HIBMPM_FUZZ "Build the libFuzzer targets of the input readers (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Lets GCC if-convert and vectorize the flux loops (selects, square roots). Neither
+# changes a computed value: nothing here installs FP trap handlers or reads errno
+# after a math function, and ISO mode (no extensions) keeps -ffp-contract=off.
+add_compile_options(-fno-math-errno -fno-trapping-math)
+option(HIBMPM_NATIVE "Compile for the instruction set of the building machine (-march=native)" ON)
+if(HIBMPM_NATIVE)
+  add_compile_options(-march=native)
+endif()
 if(HIBMPM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -31,6 +31,7 @@ FluidLevel::FluidLevel(const Grid& grid, const Metrics& metrics, const BoundaryC
 
 void FluidLevel::flags_changed(const BoundaryConditions& bcs) {
   closure_.build(flags, bcs);
+  ib_faces_.build(*metrics_, flags);
   int any = 0;
   for_each(grid_->owned(), [&](int i, int j, int k) { any |= flags(i, j, k) == NodeKind::ib; });
   MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, grid_->comm());
@@ -78,7 +79,7 @@ void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool 
       const double* __restrict fc = (*forcing)[c].data();
       for (std::size_t o = 0; o < res[c].size(); ++o) rc[o] += fc[o];
     }
-  if (has_ib_ && prm.ib_volume_flux_correction) correct_ib_volume_flux(*metrics_, flags, prm, q, res);
+  if (has_ib_ && prm.ib_volume_flux_correction) correct_ib_volume_flux(*metrics_, ib_faces_, prm, q, res);
   if (closed_) remove_mass_imbalance(*metrics_, flags, res);
 }
 

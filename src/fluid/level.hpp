@@ -13,6 +13,7 @@
 #include "fluid/flags.hpp"
 #include "fluid/params.hpp"
 #include "fluid/physical_time.hpp"
+#include "fluid/residual.hpp"
 #include "fluid/state.hpp"
 
 namespace hibmpm {
@@ -84,6 +85,7 @@ class FluidLevel {
   const Grid* grid_;
   const Metrics* metrics_;
   DissipationClosure closure_;
+  IbFaceList ib_faces_;
   BoundaryApplier bc_;
   bool has_ib_ = false;  // some node is an IB node: the §2.10 volume-flux correction applies
   bool closed_ = true;  // no face fixes the pressure: the continuity residual needs the compatibility correction

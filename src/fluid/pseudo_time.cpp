@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "fluid/flags.hpp"
 #include "grid/grid.hpp"
@@ -62,13 +63,15 @@ void smooth_residual(const NodeFlags& flags, double eps, int sweeps, FlowState& 
   const std::uint8_t* __restrict kind = flags.data();
   rhs.copy_from(r);
   const Box& ob = g.owned();
+  // The iterate alternates between r and old, so that no sweep copies it.
+  FlowState* from = &r;
+  FlowState* to = &old;
   for (int sweep = 0; sweep < sweeps; ++sweep) {
-    r.exchange();  // old iterate with valid ghosts; non-fluid nodes hold 0 (residual mask)
-    old.copy_from(r);
+    from->exchange();  // iterate with valid ghosts; non-fluid nodes hold 0 (residual mask)
     for (int c = 0; c < 4; ++c) {
       const double* __restrict b = rhs[c].data();
-      const double* __restrict x0 = old[c].data();
-      double* __restrict x = r[c].data();
+      const double* __restrict x0 = (*from)[c].data();
+      double* __restrict x = (*to)[c].data();
       for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
         for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
           std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
@@ -78,7 +81,9 @@ void smooth_residual(const NodeFlags& flags, double eps, int sweeps, FlowState& 
           }
         }
     }
+    std::swap(from, to);
   }
+  if (from != &r) r.copy_from(*from);
 }
 
 }  // namespace hibmpm

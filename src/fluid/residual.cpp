@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "fluid/dissipation.hpp"
 #include "fluid/flags.hpp"
@@ -23,103 +25,217 @@ Box interior_box(const Grid& g) {
 
 namespace {
 
-// Fluxes through all faces of direction l that bound an interior node,
-// scattered as +F to the node below and -F to the node above the face.
-void accumulate_face_fluxes(int l, const Grid& g, const Metrics& m, const DissipationClosure& closure,
-                            const FluidParams& prm, const FlowState& q, FlowState& r) {
-  const int a = (l + 1) % 3, b = (l + 2) % 3;
-  const std::ptrdiff_t s = g.stride(l), sa = g.stride(a), sb = g.stride(b);
-  const double* __restrict S0 = m.face_area[l][0].data();
-  const double* __restrict S1 = m.face_area[l][1].data();
-  const double* __restrict S2 = m.face_area[l][2].data();
-  const double* __restrict Gl = m.face_g[l][l].data();
-  const double* __restrict Ga = m.face_g[l][a].data();
-  const double* __restrict Gb = m.face_g[l][b].data();
-  const std::uint8_t* __restrict code = closure.code[l].data();
-  const double* __restrict P = q.p.data();
-  const double* __restrict U = q.u.data();
-  const double* __restrict V = q.v.data();
-  const double* __restrict W = q.w.data();
-  double* __restrict Rp = r.p.data();
-  double* __restrict Ru = r.u.data();
-  double* __restrict Rv = r.v.data();
-  double* __restrict Rw = r.w.data();
-  const double beta = prm.beta, inv_re = 1.0 / prm.reynolds;
-  const double e4c = prm.eps4_continuity, e4m = prm.eps4_momentum, e2 = prm.eps2;
+// Read-only inputs of the face-flux kernel.
+struct FluxInputs {
+  const double* area[3][3];  // S^l_m at faces p + 1/2 e_l
+  const double* g[3][3];     // g^{rl}/J at the same faces
+  const std::uint8_t* code[3];
+  const double* q[4];  // p, u, v, w
+  std::ptrdiff_t stride[3];
+  double beta, inv_re, e4c, e4m, e2;
+};
 
-  Box fb = interior_box(g);
-  if (fb.extent(0) <= 0 || fb.extent(1) <= 0 || fb.extent(2) <= 0) return;
-  fb.lo[l] -= 1;
-  for (int k = fb.lo[2]; k < fb.hi[2]; ++k)
-    for (int j = fb.lo[1]; j < fb.hi[1]; ++j) {
-      std::ptrdiff_t o = g.offset(fb.lo[0], j, k);
-      for (int i = fb.lo[0]; i < fb.hi[0]; ++i, ++o) {
-        const std::ptrdiff_t o1 = o + s;
-        // NUMERICS §1.3: face averages and contravariant flux U_f = S_f . v_f
-        const double pm = 0.5 * (P[o] + P[o1]);
-        const double um = 0.5 * (U[o] + U[o1]), vm = 0.5 * (V[o] + V[o1]), wm = 0.5 * (W[o] + W[o1]);
-        const double sx = S0[o], sy = S1[o], sz = S2[o];
-        const double uf = sx * um + sy * vm + sz * wm;
-        // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
-        const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * (sx * sx + sy * sy + sz * sz));
-        const double* c = kDissipationStencil[code[o]];
-        auto delta3 = [&](const double* X) { return c[0] * X[o - s] + c[1] * X[o] + c[2] * X[o1] + c[3] * X[o1 + s]; };
-        // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
-        const double gl = Gl[o], ga = Ga[o], gb = Gb[o];
-        auto viscous = [&](const double* X) {
-          const double dl = X[o1] - X[o];
-          const double da = 0.25 * (X[o + sa] + X[o1 + sa] - X[o - sa] - X[o1 - sa]);
-          const double db = 0.25 * (X[o + sb] + X[o1 + sb] - X[o - sb] - X[o1 - sb]);
-          return inv_re * (gl * dl + ga * da + gb * db);
-        };
-        const double dm = e4m * lam;
-        // Second-difference dissipation (coarse multigrid levels): -eps2 lambda (X_{p+1} - X_p), off through walls.
-        const double d2 = code[o] == 3 ? 0.0 : e2 * lam;
-        const double fp = beta * uf + e4c * lam * delta3(P) - d2 * (P[o1] - P[o]);
-        const double fu = um * uf + pm * sx - viscous(U) + dm * delta3(U) - d2 * (U[o1] - U[o]);
-        const double fv = vm * uf + pm * sy - viscous(V) + dm * delta3(V) - d2 * (V[o1] - V[o]);
-        const double fw = wm * uf + pm * sz - viscous(W) + dm * delta3(W) - d2 * (W[o1] - W[o]);
-        Rp[o] += fp;
-        Ru[o] += fu;
-        Rv[o] += fv;
-        Rw[o] += fw;
-        Rp[o1] -= fp;
-        Ru[o1] -= fu;
-        Rv[o1] -= fv;
-        Rw[o1] -= fw;
-      }
+// Face fluxes of n consecutive faces of direction L whose lower nodes start at
+// offset o0 (i contiguous), written to f[c][0..n). Rect: the grid is
+// rectilinear (Metrics::rectilinear), so S^l = S^l_l e_l and g^{rl} = 0 for
+// r != l: the same fluxes with the vanishing terms left out.
+template <int L, bool Rect>
+void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4]) {
+  constexpr int A = (L + 1) % 3, B = (L + 2) % 3;
+  const std::ptrdiff_t s = in.stride[L], sa = in.stride[A], sb = in.stride[B];
+  const double* __restrict P = in.q[0] + o0;
+  const double* __restrict X0 = in.q[1] + o0;
+  const double* __restrict X1 = in.q[2] + o0;
+  const double* __restrict X2 = in.q[3] + o0;
+  const double* __restrict S0 = in.area[L][0] + o0;
+  const double* __restrict S1 = in.area[L][1] + o0;
+  const double* __restrict S2 = in.area[L][2] + o0;
+  const double* __restrict Sl = in.area[L][L] + o0;
+  const double* __restrict Gl = in.g[L][L] + o0;
+  const double* __restrict Ga = in.g[L][A] + o0;
+  const double* __restrict Gb = in.g[L][B] + o0;
+  const std::uint8_t* __restrict code = in.code[L] + o0;
+  double* __restrict fp = f[0];
+  double* __restrict fu = f[1];
+  double* __restrict fv = f[2];
+  double* __restrict fw = f[3];
+  const double beta = in.beta, inv_re = in.inv_re, e4c = in.e4c, e4m = in.e4m, e2 = in.e2;
+#pragma omp simd
+  for (int i = 0; i < n; ++i) {
+    const std::ptrdiff_t i1 = i + s;
+    // NUMERICS §1.3: face averages and contravariant flux U_f = S_f . v_f
+    const double pm = 0.5 * (P[i] + P[i1]);
+    const double vm0 = 0.5 * (X0[i] + X0[i1]), vm1 = 0.5 * (X1[i] + X1[i1]), vm2 = 0.5 * (X2[i] + X2[i1]);
+    double uf, s2;
+    if constexpr (Rect) {
+      uf = Sl[i] * (L == 0 ? vm0 : L == 1 ? vm1 : vm2);
+      s2 = Sl[i] * Sl[i];
+    } else {
+      uf = S0[i] * vm0 + S1[i] * vm1 + S2[i] * vm2;
+      s2 = S0[i] * S0[i] + S1[i] * S1[i] + S2[i] * S2[i];
     }
+    // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
+    const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * s2);
+    // NUMERICS §1.5.2 closure (kDissipationStencil) as selects, so that the loop vectorizes
+    const std::uint8_t cd = code[i];
+    const double c0 = cd == 0 || cd == 2 ? -1.0 : 0.0;
+    const double c1 = cd == 0 ? 3.0 : cd == 1 ? 1.0 : cd == 2 ? 2.0 : 0.0;
+    const double c2 = cd == 0 ? -3.0 : cd == 1 ? -2.0 : cd == 2 ? -1.0 : 0.0;
+    const double c3 = cd == 0 || cd == 1 ? 1.0 : 0.0;
+    auto delta3 = [&](const double* Y) { return c0 * Y[i - s] + c1 * Y[i] + c2 * Y[i1] + c3 * Y[i1 + s]; };
+    // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
+    auto viscous = [&](const double* Y) {
+      double d = Gl[i] * (Y[i1] - Y[i]);
+      if constexpr (!Rect) {
+        d += Ga[i] * 0.25 * (Y[i + sa] + Y[i1 + sa] - Y[i - sa] - Y[i1 - sa]);
+        d += Gb[i] * 0.25 * (Y[i + sb] + Y[i1 + sb] - Y[i - sb] - Y[i1 - sb]);
+      }
+      return inv_re * d;
+    };
+    const double dm = e4m * lam;
+    // Second-difference dissipation (coarse multigrid levels): -eps2 lambda (X_{p+1} - X_p), off through walls.
+    const double d2 = e2 * lam * (cd == 3 ? 0.0 : 1.0);  // a select of constants: no branch
+    auto momentum = [&](const double* Y, double vm) {
+      return vm * uf - viscous(Y) + dm * delta3(Y) - d2 * (Y[i1] - Y[i]);
+    };
+    fp[i] = beta * uf + e4c * lam * delta3(P) - d2 * (P[i1] - P[i]);
+    double fx = momentum(X0, vm0), fy = momentum(X1, vm1), fz = momentum(X2, vm2);
+    if constexpr (Rect) {
+      (L == 0 ? fx : L == 1 ? fy : fz) += pm * Sl[i];
+    } else {
+      fx += pm * S0[i];
+      fy += pm * S1[i];
+      fz += pm * S2[i];
+    }
+    fu[i] = fx;
+    fv[i] = fy;
+    fw[i] = fz;
+  }
+}
+
+// Face fluxes of a rank's interior nodes, each face evaluated once, all three
+// directions fused into one pass that writes R once per node:
+//   R_p = sum_l F^l_{p+1/2} - F^l_{p-1/2}   (then masked and forced when kind != nullptr).
+// The faces below the current row (y) and plane (z) are kept from the previous
+// row and plane.
+struct FluxWorkspace {
+  std::vector<double> store;
+  double* x[4];
+  double* y[2][4];
+  double* z[2][4];  // planes of faces k -/+ 1/2, row j at offset j * n0
+  void size(int n0, int n1) {
+    const std::size_t nx = std::size_t(n0) + 1, row = std::size_t(n0), plane = row * std::size_t(n1);
+    store.resize(4 * (nx + 2 * row + 2 * plane));
+    double* p = store.data();
+    for (int c = 0; c < 4; ++c, p += nx) x[c] = p;
+    for (auto& yb : y)
+      for (int c = 0; c < 4; ++c, p += row) yb[c] = p;
+    for (auto& zb : z)
+      for (int c = 0; c < 4; ++c, p += plane) zb[c] = p;
+  }
+};
+
+template <bool Rect>
+void fused_flux_sums(const Grid& g, const FluxInputs& in, const std::uint8_t* kind, const double* vol,
+                     const double force[3], FlowState& r) {
+  const Box b = interior_box(g);
+  const int n0 = b.extent(0), n1 = b.extent(1);
+  if (n0 <= 0 || n1 <= 0 || b.extent(2) <= 0) return;
+  thread_local FluxWorkspace w;  // grows to the largest grid, then reused: no allocation per call
+  w.size(n0, n1);
+  double* zlo[4] = {w.z[0][0], w.z[0][1], w.z[0][2], w.z[0][3]};
+  double* zhi[4] = {w.z[1][0], w.z[1][1], w.z[1][2], w.z[1][3]};
+  double* R[4] = {r.p.data(), r.u.data(), r.v.data(), r.w.data()};
+  for (int j = 0; j < n1; ++j) {
+    double* row[4] = {zlo[0] + j * n0, zlo[1] + j * n0, zlo[2] + j * n0, zlo[3] + j * n0};
+    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, b.lo[2] - 1), n0, row);
+  }
+  for (int k = b.lo[2]; k < b.hi[2]; ++k) {
+    double* ylo[4] = {w.y[0][0], w.y[0][1], w.y[0][2], w.y[0][3]};
+    double* yhi[4] = {w.y[1][0], w.y[1][1], w.y[1][2], w.y[1][3]};
+    face_fluxes<1, Rect>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo);
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      const std::ptrdiff_t o = g.offset(b.lo[0], j, k);
+      const std::ptrdiff_t zr = std::ptrdiff_t(j - b.lo[1]) * n0;
+      double* zrow_hi[4] = {zhi[0] + zr, zhi[1] + zr, zhi[2] + zr, zhi[3] + zr};
+      face_fluxes<0, Rect>(in, o - 1, n0 + 1, w.x);
+      face_fluxes<1, Rect>(in, o, n0, yhi);
+      face_fluxes<2, Rect>(in, o, n0, zrow_hi);
+      for (int c = 0; c < 4; ++c) {
+        const double* __restrict fx = w.x[c];
+        const double* __restrict fyl = ylo[c];
+        const double* __restrict fyh = yhi[c];
+        const double* __restrict fzl = zlo[c] + zr;
+        const double* __restrict fzh = zrow_hi[c];
+        double* __restrict rc = R[c] + o;
+        if (kind == nullptr) {
+#pragma omp simd
+          for (int i = 0; i < n0; ++i) rc[i] = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+        } else {
+          // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
+          const std::uint8_t* __restrict kd = kind + o;
+          const double* __restrict v = vol + o;
+          const double fc = c == 0 ? 0.0 : force[c - 1];
+#pragma omp simd
+          for (int i = 0; i < n0; ++i) {
+            const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+            rc[i] = kd[i] == std::uint8_t(NodeKind::fluid) ? sum - v[i] * fc : 0.0;
+          }
+        }
+      }
+      std::swap(ylo, yhi);
+    }
+    std::swap(zlo, zhi);
+  }
+}
+
+// R = 0 on the owned nodes outside the interior box (boundary nodes of non-periodic faces).
+void zero_boundary_nodes(const Grid& g, FlowState& r) {
+  const Box ib = interior_box(g);
+  for_each(g.owned(), [&](int i, int j, int k) {
+    if (ib.contains(i, j, k)) return;
+    const auto o = g.offset(i, j, k);
+    for (int c = 0; c < 4; ++c) r[c].data()[o] = 0.0;
+  });
+}
+
+void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
+               const std::uint8_t* kind, FlowState& r) {
+  const Grid& g = q.p.grid();
+  FluxInputs in{};
+  for (int l = 0; l < 3; ++l) {
+    for (int c = 0; c < 3; ++c) {
+      in.area[l][c] = m.face_area[l][c].data();
+      in.g[l][c] = m.face_g[l][c].data();
+    }
+    in.code[l] = closure.code[l].data();
+    in.stride[l] = g.stride(l);
+  }
+  for (int c = 0; c < 4; ++c) in.q[c] = q[c].data();
+  in.beta = prm.beta;
+  in.inv_re = 1.0 / prm.reynolds;
+  in.e4c = prm.eps4_continuity;
+  in.e4m = prm.eps4_momentum;
+  in.e2 = prm.eps2;
+  zero_boundary_nodes(g, r);
+  const double* vol = m.volume.data();
+  if (m.rectilinear)
+    fused_flux_sums<true>(g, in, kind, vol, prm.body_force.data(), r);
+  else
+    fused_flux_sums<false>(g, in, kind, vol, prm.body_force.data(), r);
 }
 
 }  // namespace
 
 void compute_flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
                        FlowState& r) {
-  r.fill(0.0);
-  for (int l = 0; l < 3; ++l) accumulate_face_fluxes(l, q.p.grid(), m, closure, prm, q, r);
+  flux_sums(m, closure, prm, q, nullptr, r);
 }
 
 // NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f
 void compute_residual(const Metrics& m, const NodeFlags& flags, const DissipationClosure& closure,
                       const FluidParams& prm, const FlowState& q, FlowState& r) {
-  const Grid& g = q.p.grid();
-  compute_flux_sums(m, closure, prm, q, r);
-  // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
-  const double fx = prm.body_force[0], fy = prm.body_force[1], fz = prm.body_force[2];
-  const double* __restrict vol = m.volume.data();
-  const std::uint8_t* __restrict kind = flags.data();
-  const Box& ob = g.owned();
-  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-      std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-      for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
-        const bool fluid = kind[o] == std::uint8_t(NodeKind::fluid);
-        r.p.data()[o] = fluid ? r.p.data()[o] : 0.0;
-        r.u.data()[o] = fluid ? r.u.data()[o] - vol[o] * fx : 0.0;
-        r.v.data()[o] = fluid ? r.v.data()[o] - vol[o] * fy : 0.0;
-        r.w.data()[o] = fluid ? r.w.data()[o] - vol[o] * fz : 0.0;
-      }
-    }
+  flux_sums(m, closure, prm, q, flags.data(), r);
 }
 
 void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, FlowState& r) {
@@ -144,44 +260,42 @@ void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, FlowState& 
   });
 }
 
-double correct_ib_volume_flux(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
-                              FlowState& r) {
-  const Grid& g = q.p.grid();
-  const std::uint8_t* __restrict kind = flags.data();
+void IbFaceList::build(const Metrics& m, const NodeFlags& flags) {
+  faces.clear();
+  const Grid& g = flags.grid();
+  const std::uint8_t* kind = flags.data();
   const std::uint8_t ib = std::uint8_t(NodeKind::ib), fluid = std::uint8_t(NodeKind::fluid);
-  const double* vel[3] = {q.u.data(), q.v.data(), q.w.data()};
-  // The face between nodes a < b along l has its area vector stored at a.
-  auto area = [&](int l, std::ptrdiff_t a) {
-    const double sx = m.face_area[l][0].data()[a], sy = m.face_area[l][1].data()[a], sz = m.face_area[l][2].data()[a];
-    return std::sqrt(sx * sx + sy * sy + sz * sz);
-  };
-  auto outflow = [&](int l, std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t from) {
-    double uf = 0.0;
-    for (int c = 0; c < 3; ++c) uf += m.face_area[l][c].data()[a] * 0.5 * (vel[c][a] + vel[c][b]);
-    return from == a ? uf : -uf;
-  };
-  // Pass 1 sums; pass 2 corrects. Each fluid/IB face belongs to its (owned) fluid node.
-  auto for_each_ib_face = [&](auto&& f) {
-    for_each(g.owned(), [&](int i, int j, int k) {
-      const auto o = g.offset(i, j, k);
-      if (kind[o] != fluid) return;
-      for (int l = 0; l < 3; ++l) {
-        const std::ptrdiff_t s = g.stride(l);
-        if (kind[o + s] == ib) f(o, l, o, o + s);
-        if (kind[o - s] == ib) f(o, l, o - s, o);
-      }
-    });
-  };
-  double local[2] = {0.0, 0.0}, sum[2];
-  for_each_ib_face([&](std::ptrdiff_t o, int l, std::ptrdiff_t a, std::ptrdiff_t b) {
-    local[0] += outflow(l, a, b, o);
-    local[1] += area(l, a);
+  for_each(g.owned(), [&](int i, int j, int k) {
+    const auto o = g.offset(i, j, k);
+    if (kind[o] != fluid) return;
+    for (int l = 0; l < 3; ++l) {
+      const std::ptrdiff_t s = g.stride(l);
+      auto add = [&](std::ptrdiff_t lower) {
+        const double sx = m.face_area[l][0].data()[lower], sy = m.face_area[l][1].data()[lower],
+                     sz = m.face_area[l][2].data()[lower];
+        faces.push_back({o, lower, lower + s, l, std::sqrt(sx * sx + sy * sy + sz * sz)});
+      };
+      if (kind[o + s] == ib) add(o);
+      if (kind[o - s] == ib) add(o - s);
+    }
   });
-  MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, g.comm());
+}
+
+double correct_ib_volume_flux(const Metrics& m, const IbFaceList& list, const FluidParams& prm, const FlowState& q,
+                              FlowState& r) {
+  const double* vel[3] = {q.u.data(), q.v.data(), q.w.data()};
+  double local[2] = {0.0, 0.0}, sum[2];
+  for (const IbFaceList::Face& f : list.faces) {
+    double uf = 0.0;
+    for (int c = 0; c < 3; ++c) uf += m.face_area[f.l][c].data()[f.lower] * 0.5 * (vel[c][f.lower] + vel[c][f.upper]);
+    local[0] += f.fluid == f.lower ? uf : -uf;  // outflow of the fluid node
+    local[1] += f.area;
+  }
+  MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, q.p.grid().comm());
   if (!(sum[1] > 0.0)) return 0.0;
   const double per_area = prm.beta * sum[0] / sum[1];
   double* __restrict rp = r.p.data();
-  for_each_ib_face([&](std::ptrdiff_t o, int l, std::ptrdiff_t a, std::ptrdiff_t) { rp[o] -= per_area * area(l, a); });
+  for (const IbFaceList::Face& f : list.faces) rp[f.fluid] -= per_area * f.area;
   return sum[0];
 }
 

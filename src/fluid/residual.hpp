@@ -2,6 +2,9 @@
 // Spatial residual of the artificial-compressibility system (paper Eq. 1,
 // NUMERICS §1.3-1.5), pre-multiplied by Gamma^{-1} = diag(beta,1,1,1):
 //   V dW/dtau = -R(W),   R = sum_l (F^l - F^l_v + d^l)_{+1/2} - (...)_{-1/2} - V f.
+#include <cstddef>
+#include <vector>
+
 #include "fluid/params.hpp"
 #include "fluid/state.hpp"
 #include "grid/index.hpp"
@@ -38,14 +41,29 @@ void compute_flux_sums(const Metrics& metrics, const DissipationClosure& closure
 /// over the fluid nodes, projects R_p onto the compatible range. Collective.
 void remove_mass_imbalance(const Metrics& metrics, const NodeFlags& flags, FlowState& r);
 
+/// The faces between an owned fluid node and an IB node, with their areas: the faces of the
+/// NUMERICS §2.10 correction, found once per change of the flags so that the correction costs
+/// as many operations as the body has IB faces, not as the grid has nodes.
+struct IbFaceList {
+  struct Face {
+    std::ptrdiff_t fluid;  // the fluid node, whose continuity residual is corrected
+    std::ptrdiff_t lower;  // the face's lower node along l (its area vector is stored there)
+    std::ptrdiff_t upper;
+    int l;
+    double area;  // |S_f|
+  };
+  std::vector<Face> faces;
+  void build(const Metrics& metrics, const NodeFlags& flags);
+};
+
 /// NUMERICS §2.10: the IB velocities are interpolated, so the volume flux through the faces
 /// between fluid and IB nodes does not sum to zero. The net outflow Phi over their total area A
 /// is taken off every such face: R_p -= beta (Phi / A) |S_f| at its fluid node. A rigid body
 /// displaces no net volume through a closed surface enclosing it, so the target is zero; without
 /// it the net source changes whenever a moving body changes its IB nodes, and at small physical
 /// steps the pressure answers with a jump of order (source / dt): spurious force oscillations.
-/// Returns Phi before the correction. Collective.
-double correct_ib_volume_flux(const Metrics& metrics, const NodeFlags& flags, const FluidParams& params,
+/// `faces` must be built from the current flags. Returns Phi before the correction. Collective.
+double correct_ib_volume_flux(const Metrics& metrics, const IbFaceList& faces, const FluidParams& params,
                               const FlowState& q, FlowState& r);
 
 }  // namespace hibmpm

@@ -51,6 +51,27 @@ Vec3 face_centroid(const Grid& g, int l, const Int3& p) {
   return s / 4.0;
 }
 
+// Whether every face of every rank, over the faces the flux kernels read, has
+// S^l parallel to e_l and no off-diagonal g^{rl}. Collective.
+bool faces_are_axis_normal(const Grid& g, const std::array<std::array<Field, 3>, 3>& area,
+                           const std::array<std::array<Field, 3>, 3>& metric) {
+  constexpr double tol = 1e-12;
+  int ok = 1;
+  for (int l = 0; l < 3; ++l) {
+    const int a = (l + 1) % 3, b = (l + 2) % 3;
+    Box box = g.ghosted().shrunk(1, 1);
+    box.hi[l] -= 1;
+    for_each(box, [&](int i, int j, int k) {
+      const double sl = std::fabs(area[l][l](i, j, k)), gl = std::fabs(metric[l][l](i, j, k));
+      if (std::fabs(area[l][a](i, j, k)) > tol * sl || std::fabs(area[l][b](i, j, k)) > tol * sl ||
+          std::fabs(metric[l][a](i, j, k)) > tol * gl || std::fabs(metric[l][b](i, j, k)) > tol * gl)
+        ok = 0;
+    });
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, g.comm());
+  return ok != 0;
+}
+
 }  // namespace
 
 Metrics::Metrics(const Grid& g)
@@ -108,6 +129,7 @@ Metrics::Metrics(const Grid& g)
       }
     });
   }
+  rectilinear = faces_are_axis_normal(g, face_area, face_g);
 }
 
 double Metrics::gcl_defect() const {

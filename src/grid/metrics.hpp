@@ -25,6 +25,11 @@ struct Metrics {
   std::array<std::array<Field, 3>, 3> node_area;
   /// Dual-cell volume 1/J at nodes.
   Field volume;
+  /// True on every rank when every face is normal to its grid direction (S^l
+  /// parallel to e_l, g^{rl} = 0 for r != l, to 1e-12 relative): stretched
+  /// Cartesian grids, the paper's cases. The flux kernels then skip the
+  /// transverse area components and the cross derivatives of the viscous flux.
+  bool rectilinear = false;
 
   /// Largest |sum of the six outward face vectors| / (sum of their magnitudes)
   /// over owned nodes (all ranks): the discrete GCL defect, round-off sized.

@@ -141,7 +141,9 @@ TEST(ImmersedBodies, VolumeFluxCorrectionBalancesTheIbFaces) {
   res.fill(0.0);
   FluidParams prm;
   prm.beta = 7.0;
-  const double phi = correct_ib_volume_flux(m, flags, prm, q, res);
+  IbFaceList faces;
+  faces.build(m, flags);
+  const double phi = correct_ib_volume_flux(m, faces, prm, q, res);
   double enclosed = 0.0, sum_rp = 0.0;
   for_each(g.owned(), [&](int i, int j, int k) {
     const NodeKind kind = flags(i, j, k);

@@ -1,0 +1,64 @@
+// The rectilinear specialisation of the flux kernel (Metrics::rectilinear): on a
+// stretched Cartesian grid it must give the residual of the general kernel, and
+// it must not be chosen on a grid whose faces are not normal to their direction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fluid/residual.hpp"
+#include "fluid_test_util.hpp"
+#include "grid/metrics.hpp"
+
+namespace hibmpm {
+namespace {
+
+// max over owned nodes and the four equations of |a - b|, and of |a| (all ranks).
+std::array<double, 2> max_difference(const Grid& g, const FlowState& a, const FlowState& b) {
+  std::array<double, 2> m{0.0, 0.0};
+  for_each(g.owned(), [&](int i, int j, int k) {
+    for (int c = 0; c < 4; ++c) {
+      m[0] = std::max(m[0], std::fabs(a[c](i, j, k) - b[c](i, j, k)));
+      m[1] = std::max(m[1], std::fabs(a[c](i, j, k)));
+    }
+  });
+  MPI_Allreduce(MPI_IN_PLACE, m.data(), 2, MPI_DOUBLE, MPI_MAX, g.comm());
+  return m;
+}
+
+TEST(Residual, RectilinearKernelGivesTheGeneralKernelsResidualOnAStretchedGrid) {
+  FluidParams p = verification::lid_cavity_params(400.0);
+  p.eps2 = 0.01;  // the second-difference term of the coarse levels too
+  auto c = verification::make_lid_cavity(PETSC_COMM_WORLD, 19, p, 1.5);
+  ASSERT_TRUE(c.metrics->rectilinear);
+  test::set_initial(c, [](const Vec3& x) {
+    return std::array<double, 4>{std::cos(3 * x[0]) * x[1], std::sin(2 * x[1]) * x[2], x[0] * (1 - x[0]) * x[2],
+                                 std::sin(5 * x[2]) * x[0]};
+  });
+  FlowState fast(*c.grid, "fast_"), general(*c.grid, "general_");
+  c.solver->compute_residual(fast);
+  c.metrics->rectilinear = false;
+  c.solver->compute_residual(general);
+  c.metrics->rectilinear = true;
+  const auto [diff, size] = max_difference(*c.grid, fast, general);
+  if (test::root())
+    std::printf("[ residual ] rectilinear vs general kernel: max |dR| %.2e of max |R| %.2e\n", diff, size);
+  EXPECT_GT(size, 1e-3);
+  EXPECT_LT(diff, 1e-13 * size);
+}
+
+TEST(Residual, GridsWithObliqueFacesUseTheGeneralKernel) {
+  GridRecipe r = cartesian_grid({10, 10, 10}, Vec3(0, 0, 0), Vec3(1, 1, 1), {true, true, true});
+  const Grid straight(PETSC_COMM_WORLD, r.layout, r.map);
+  EXPECT_TRUE(Metrics(straight).rectilinear);
+  const auto base = r.map;
+  r.map = [=](int i, int j, int k) {
+    Vec3 x = base(i, j, k);
+    x[0] += 0.02 * std::sin(2 * M_PI * x[1]);  // shears the x faces
+    return x;
+  };
+  const Grid sheared(PETSC_COMM_WORLD, r.layout, r.map);
+  EXPECT_FALSE(Metrics(sheared).rectilinear);
+}
+
+}  // namespace
+}  // namespace hibmpm
