@@ -40,7 +40,7 @@ struct FluxInputs {
 // rectilinear (Metrics::rectilinear), so S^l = S^l_l e_l and g^{rl} = 0 for
 // r != l: the same fluxes with the vanishing terms left out.
 template <int L, bool Rect>
-void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4]) {
+void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* __restrict closure) {
   constexpr int A = (L + 1) % 3, B = (L + 2) % 3;
   const std::ptrdiff_t s = in.stride[L], sa = in.stride[A], sb = in.stride[B];
   const double* __restrict P = in.q[0] + o0;
@@ -54,7 +54,10 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
   const double* __restrict Gl = in.g[L][L] + o0;
   const double* __restrict Ga = in.g[L][A] + o0;
   const double* __restrict Gb = in.g[L][B] + o0;
+  // The closure codes as doubles: a byte in the loop below would make GCC choose 64 lanes
+  // (one zmm of bytes), and rows shorter than 64 faces would then run the scalar loop.
   const std::uint8_t* __restrict code = in.code[L] + o0;
+  for (int i = 0; i < n; ++i) closure[i] = code[i];
   double* __restrict fp = f[0];
   double* __restrict fu = f[1];
   double* __restrict fv = f[2];
@@ -77,11 +80,11 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
     const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * s2);
     // NUMERICS §1.5.2 closure (kDissipationStencil) as selects, so that the loop vectorizes
-    const std::uint8_t cd = code[i];
-    const double c0 = cd == 0 || cd == 2 ? -1.0 : 0.0;
-    const double c1 = cd == 0 ? 3.0 : cd == 1 ? 1.0 : cd == 2 ? 2.0 : 0.0;
-    const double c2 = cd == 0 ? -3.0 : cd == 1 ? -2.0 : cd == 2 ? -1.0 : 0.0;
-    const double c3 = cd == 0 || cd == 1 ? 1.0 : 0.0;
+    const double cd = closure[i];
+    const double c0 = cd == 0.0 || cd == 2.0 ? -1.0 : 0.0;
+    const double c1 = cd == 0.0 ? 3.0 : cd == 1.0 ? 1.0 : cd == 2.0 ? 2.0 : 0.0;
+    const double c2 = cd == 0.0 ? -3.0 : cd == 1.0 ? -2.0 : cd == 2.0 ? -1.0 : 0.0;
+    const double c3 = cd == 0.0 || cd == 1.0 ? 1.0 : 0.0;
     auto delta3 = [&](const double* Y) { return c0 * Y[i - s] + c1 * Y[i] + c2 * Y[i1] + c3 * Y[i1 + s]; };
     // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
     auto viscous = [&](const double* Y) {
@@ -94,7 +97,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     };
     const double dm = e4m * lam;
     // Second-difference dissipation (coarse multigrid levels): -eps2 lambda (X_{p+1} - X_p), off through walls.
-    const double d2 = e2 * lam * (cd == 3 ? 0.0 : 1.0);  // a select of constants: no branch
+    const double d2 = e2 * lam * (cd == 3.0 ? 0.0 : 1.0);  // a select of constants: no branch
     auto momentum = [&](const double* Y, double vm) {
       return vm * uf - viscous(Y) + dm * delta3(Y) - d2 * (Y[i1] - Y[i]);
     };
@@ -123,15 +126,17 @@ struct FluxWorkspace {
   double* x[4];
   double* y[2][4];
   double* z[2][4];  // planes of faces k -/+ 1/2, row j at offset j * n0
+  double* closure;  // face_fluxes' scratch row
   void size(int n0, int n1) {
     const std::size_t nx = std::size_t(n0) + 1, row = std::size_t(n0), plane = row * std::size_t(n1);
-    store.resize(4 * (nx + 2 * row + 2 * plane));
+    store.resize(4 * (nx + 2 * row + 2 * plane) + nx);
     double* p = store.data();
     for (int c = 0; c < 4; ++c, p += nx) x[c] = p;
     for (auto& yb : y)
       for (int c = 0; c < 4; ++c, p += row) yb[c] = p;
     for (auto& zb : z)
       for (int c = 0; c < 4; ++c, p += plane) zb[c] = p;
+    closure = p;
   }
 };
 
@@ -148,19 +153,19 @@ void fused_flux_sums(const Grid& g, const FluxInputs& in, const std::uint8_t* ki
   double* R[4] = {r.p.data(), r.u.data(), r.v.data(), r.w.data()};
   for (int j = 0; j < n1; ++j) {
     double* row[4] = {zlo[0] + j * n0, zlo[1] + j * n0, zlo[2] + j * n0, zlo[3] + j * n0};
-    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, b.lo[2] - 1), n0, row);
+    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, b.lo[2] - 1), n0, row, w.closure);
   }
   for (int k = b.lo[2]; k < b.hi[2]; ++k) {
     double* ylo[4] = {w.y[0][0], w.y[0][1], w.y[0][2], w.y[0][3]};
     double* yhi[4] = {w.y[1][0], w.y[1][1], w.y[1][2], w.y[1][3]};
-    face_fluxes<1, Rect>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo);
+    face_fluxes<1, Rect>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo, w.closure);
     for (int j = b.lo[1]; j < b.hi[1]; ++j) {
       const std::ptrdiff_t o = g.offset(b.lo[0], j, k);
       const std::ptrdiff_t zr = std::ptrdiff_t(j - b.lo[1]) * n0;
       double* zrow_hi[4] = {zhi[0] + zr, zhi[1] + zr, zhi[2] + zr, zhi[3] + zr};
-      face_fluxes<0, Rect>(in, o - 1, n0 + 1, w.x);
-      face_fluxes<1, Rect>(in, o, n0, yhi);
-      face_fluxes<2, Rect>(in, o, n0, zrow_hi);
+      face_fluxes<0, Rect>(in, o - 1, n0 + 1, w.x, w.closure);
+      face_fluxes<1, Rect>(in, o, n0, yhi, w.closure);
+      face_fluxes<2, Rect>(in, o, n0, zrow_hi, w.closure);
       for (int c = 0; c < 4; ++c) {
         const double* __restrict fx = w.x[c];
         const double* __restrict fyl = ylo[c];
@@ -189,14 +194,26 @@ void fused_flux_sums(const Grid& g, const FluxInputs& in, const std::uint8_t* ki
   }
 }
 
-// R = 0 on the owned nodes outside the interior box (boundary nodes of non-periodic faces).
+// R = 0 on the owned nodes outside the interior box (boundary nodes of non-periodic faces),
+// row by row, so that the cost is that of the boundary.
 void zero_boundary_nodes(const Grid& g, FlowState& r) {
+  const Box& ob = g.owned();
   const Box ib = interior_box(g);
-  for_each(g.owned(), [&](int i, int j, int k) {
-    if (ib.contains(i, j, k)) return;
-    const auto o = g.offset(i, j, k);
-    for (int c = 0; c < 4; ++c) r[c].data()[o] = 0.0;
-  });
+  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+      const bool inner_row = j >= ib.lo[1] && j < ib.hi[1] && k >= ib.lo[2] && k < ib.hi[2];
+      const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+      auto zero = [&](int from, int to) {
+        for (int c = 0; c < 4; ++c)
+          std::fill(r[c].data() + o + (from - ob.lo[0]), r[c].data() + o + (to - ob.lo[0]), 0.0);
+      };
+      if (!inner_row) {
+        zero(ob.lo[0], ob.hi[0]);
+      } else {
+        zero(ob.lo[0], ib.lo[0]);
+        zero(ib.hi[0], ob.hi[0]);
+      }
+    }
 }
 
 void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
