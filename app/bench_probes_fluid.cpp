@@ -1,24 +1,32 @@
 // Performance probe of the flow solver: one residual evaluation (halo
 // exchange, boundary conditions, convective, pressure, viscous and JST
 // fluxes, compatibility correction) on the 64^3 lid-driven cube, in node
-// updates per second and effective bytes per second, next to the STREAM
-// triad bandwidth measured in the same run. Run under mpirun for 2 ranks.
+// updates per second, and its place under the roofline of this machine:
+// the STREAM triad bandwidth and the peak flop rate measured in the same
+// run. Run under mpirun for 2 ranks.
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "bench_probes.hpp"
 #include "fluid/verification.hpp"
+#include "grid/metrics.hpp"
 
 namespace hibmpm {
 namespace {
 
-// Compulsory memory traffic per node of one residual evaluation: read Q (4
-// doubles), the face vectors and g^{rl} of three faces (18), the volume (1),
-// write R (4); the flag and closure bytes (4) are counted too.
-constexpr double kResidualBytesPerNode = (4 + 18 + 1 + 4) * 8.0 + 4.0;
+// Per node of one residual evaluation, counted from src/fluid/residual.cpp (a square root
+// and a compare count as one flop, selects as none). Memory: read Q (4 doubles), the face
+// metrics of three faces (rectilinear: S^l_l and g^{ll}, 6; general: S^l and g^{rl}, 18),
+// the volume (1), write R (4), plus the closure and flag bytes (4).
+struct KernelCost {
+  double flops, bytes;
+};
+constexpr KernelCost kRectilinearCost{3 * 85.0 + 26.0, (4 + 6 + 1 + 4) * 8.0 + 4.0};
+constexpr KernelCost kGeneralCost{3 * 133.0 + 26.0, (4 + 18 + 1 + 4) * 8.0 + 4.0};
 
 // STREAM triad a = b + s c over arrays far larger than the caches, bytes per
 // second summed over the ranks (every rank runs it at once, as the solver does).
@@ -36,8 +44,41 @@ double stream_triad_bytes_per_s(MPI_Comm comm) {
   return double(mpi_size(comm)) * 24.0 * double(n) / t;
 }
 
+// 96 independent multiply-add chains held in registers, enough to cover the latency of
+// every vector pipe at the widest vectors the build uses; returns their sum, so that the
+// loop is kept. The array is local to this function, so nothing forces it to memory.
+[[gnu::noinline]] double multiply_add_chains(long reps) {
+  constexpr int chains = 96;
+  double x[chains];
+  for (int i = 0; i < chains; ++i) x[i] = 1.0 + 1e-3 * i;
+  const double a = 0.999999, b = 1e-7;
+  for (long r = 0; r < reps; ++r)
+#pragma GCC unroll 96
+    for (int i = 0; i < chains; ++i) x[i] = x[i] * a + b;
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  return sum;
+}
+
+// Peak flop rate of this core, summed over the ranks.
+double peak_flops_per_s(MPI_Comm comm) {
+  constexpr long reps = 1L << 20;
+  double sum = 0.0;
+  const double t = median_seconds(comm, 5, [&] { sum += multiply_add_chains(reps); });
+  if (!std::isfinite(sum)) return 0.0;
+  return double(mpi_size(comm)) * 2.0 * 96.0 * double(reps) / t;
+}
+
+// Fraction of the roofline bound min(peak flops, flops/byte x triad bandwidth) reached.
+double roofline_fraction(double updates_per_s, const KernelCost& k, double peak, double triad) {
+  const double bound = std::min(peak, k.flops / k.bytes * triad);
+  return bound > 0 ? updates_per_s * k.flops / bound : 0.0;
+}
+
 const bool residual_probe = register_bench(
-    {"residual", "one flow residual evaluation on the 64^3 lid-driven cube (Re = 1000, JST in all equations)",
+    {"residual",
+     "one flow residual evaluation on the 64^3 lid-driven cube (Re = 1000, JST in all equations), with the "
+     "rectilinear kernel the grid selects and with the general curvilinear one",
      [](MPI_Comm comm) {
        const int n = 64;
        const FluidParams p = verification::lid_cavity_params(1000.0);
@@ -48,17 +89,26 @@ const bool residual_probe = register_bench(
                                       std::sin(5 * x[2]) * x[0]};
        });
        FlowState r(*c.grid, "bench_R_");
-       const double t = median_seconds(comm, 15, [&] { c.solver->compute_residual(r); });
        const double nodes = double(c.grid->node_count());
-       const double updates = nodes / t;
-       const double bytes = kResidualBytesPerNode * updates;
+       const double rect = nodes / median_seconds(comm, 15, [&] { c.solver->compute_residual(r); });
+       // The general kernel on the same grid: its work does not depend on the metric values.
+       c.metrics->rectilinear = false;
+       const double general = nodes / median_seconds(comm, 15, [&] { c.solver->compute_residual(r); });
+       c.metrics->rectilinear = true;
        const double triad = stream_triad_bytes_per_s(comm);
-       return BenchNumbers{{"residual_cell_updates_per_s", updates},
-                           {"residual_effective_bytes_per_s", bytes},
-                           {"bytes_per_cell", kResidualBytesPerNode},
-                           {"stream_triad_bytes_per_s", triad},
-                           {"residual_roofline_fraction", triad > 0 ? bytes / triad : 0.0},
-                           {"residual_grid_nodes", nodes}};
+       const double peak = peak_flops_per_s(comm);
+       return BenchNumbers{
+           {"residual_cell_updates_per_s", rect},
+           {"residual_flops_per_s", rect * kRectilinearCost.flops},
+           {"residual_effective_bytes_per_s", rect * kRectilinearCost.bytes},
+           {"bytes_per_cell", kRectilinearCost.bytes},
+           {"flops_per_cell", kRectilinearCost.flops},
+           {"residual_roofline_fraction", roofline_fraction(rect, kRectilinearCost, peak, triad)},
+           {"residual_general_cell_updates_per_s", general},
+           {"residual_general_roofline_fraction", roofline_fraction(general, kGeneralCost, peak, triad)},
+           {"stream_triad_bytes_per_s", triad},
+           {"peak_flops_per_s", peak},
+           {"residual_grid_nodes", nodes}};
      }});
 
 }  // namespace

@@ -6,7 +6,8 @@
 
 namespace hibmpm {
 
-NodeFlags::NodeFlags(const Grid& grid) : grid_(&grid), kind_(grid.local_size(), std::uint8_t(NodeKind::fluid)) {
+NodeFlags::NodeFlags(const Grid& grid)
+    : grid_(&grid), kind_(grid.local_size(), std::uint8_t(NodeKind::fluid)), fluid_(grid.local_size(), 1.0) {
   const Int3& n = grid.n();
   for_each(grid.ghosted(), [&](int i, int j, int k) {
     const int idx[3] = {i, j, k};
@@ -19,7 +20,9 @@ NodeFlags::NodeFlags(const Grid& grid) : grid_(&grid), kind_(grid.local_size(), 
       }
       if (idx[d] == 0 || idx[d] == n[d] - 1) kind = NodeKind::boundary;
     }
-    kind_[grid.offset(i, j, k)] = std::uint8_t(kind);
+    const auto o = grid.offset(i, j, k);
+    kind_[o] = std::uint8_t(kind);
+    update_mask(o);
   });
 }
 
@@ -29,9 +32,10 @@ void NodeFlags::set(int i, int j, int k, NodeKind kind) {
   if (kind == NodeKind::boundary || kind == NodeKind::exterior)
     throw std::invalid_argument("NodeFlags::set: boundary and exterior nodes are fixed by the grid");
   if (!grid_->owned().contains(i, j, k)) throw std::invalid_argument("NodeFlags::set: node is not owned");
-  auto& f = kind_[grid_->offset(i, j, k)];
-  if (f == std::uint8_t(NodeKind::boundary)) throw std::invalid_argument("NodeFlags::set: domain-boundary node");
-  f = std::uint8_t(kind);
+  const auto o = grid_->offset(i, j, k);
+  if (kind_[o] == std::uint8_t(NodeKind::boundary)) throw std::invalid_argument("NodeFlags::set: domain-boundary node");
+  kind_[o] = std::uint8_t(kind);
+  update_mask(o);
 }
 
 void NodeFlags::exchange() {
@@ -40,8 +44,10 @@ void NodeFlags::exchange() {
   for (std::size_t o = 0; o < kind_.size(); ++o) t[o] = kind_[o];
   tmp.exchange();
   // Exterior ghosts are not touched by the exchange and keep their kind.
-  for (std::size_t o = 0; o < kind_.size(); ++o)
+  for (std::size_t o = 0; o < kind_.size(); ++o) {
     if (kind_[o] != std::uint8_t(NodeKind::exterior)) kind_[o] = static_cast<std::uint8_t>(t[o]);
+    update_mask(o);
+  }
 }
 
 }  // namespace hibmpm

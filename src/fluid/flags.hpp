@@ -32,6 +32,10 @@ class NodeFlags {
   void exchange();
 
   const std::uint8_t* data() const { return kind_.data(); }
+  /// 1.0 at fluid nodes, 0.0 elsewhere: the mask of the vectorized node loops. A byte in
+  /// those loops would make GCC use 64 lanes with AVX-512, and rows shorter than 64 nodes
+  /// would run the scalar loop.
+  const double* fluid_mask() const { return fluid_.data(); }
   bool is_fluid(std::ptrdiff_t o) const { return kind_[o] == std::uint8_t(NodeKind::fluid); }
   /// Usable in a stencil (fluid, ib or boundary).
   bool valid(std::ptrdiff_t o) const {
@@ -43,6 +47,8 @@ class NodeFlags {
  private:
   const Grid* grid_;
   std::vector<std::uint8_t> kind_;
+  std::vector<double> fluid_;  // kept equal to (kind_ == fluid) by every member that writes kind_
+  void update_mask(std::size_t o) { fluid_[o] = kind_[o] == std::uint8_t(NodeKind::fluid) ? 1.0 : 0.0; }
 };
 
 }  // namespace hibmpm

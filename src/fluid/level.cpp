@@ -52,7 +52,7 @@ void FluidLevel::add_physical_time_term(const PseudoProblem& pb, const FlowState
   const Grid& g = *grid_;
   const BdfCoefficients& bdf = pb.bdf;
   const double* __restrict vol = metrics_->volume.data();
-  const std::uint8_t* __restrict kind = flags.data();
+  const double* __restrict fluid = flags.fluid_mask();
   const Box& ob = g.owned();
   for (int c = 1; c < 4; ++c) {
     double* __restrict rc = res[c].data();
@@ -63,8 +63,7 @@ void FluidLevel::add_physical_time_term(const PseudoProblem& pb, const FlowState
       for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
         std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
         for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o)
-          if (kind[o] == std::uint8_t(NodeKind::fluid))
-            rc[o] += vol[o] * (bdf.a0 * xc[o] + bdf.a1 * xn[o] + bdf.a2 * xm[o]);
+          rc[o] = fluid[o] != 0.0 ? rc[o] + vol[o] * (bdf.a0 * xc[o] + bdf.a1 * xn[o] + bdf.a2 * xm[o]) : rc[o];
       }
   }
 }
@@ -94,7 +93,7 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
       (!pb.steady && !prm.point_implicit) ? 1.0 / pb.bdf.a0 : std::numeric_limits<double>::infinity();
   const double eps_irs = residual_smoothing_epsilon(prm);
   const double* __restrict vol = metrics_->volume.data();
-  const std::uint8_t* __restrict kind = flags.data();
+  const double* __restrict fluid = flags.fluid_mask();
   const Box& ob = g.owned();
   // NUMERICS §1.6.4 local pseudo step (frozen over the four stages)
   local_pseudo_time_step(*metrics_, flags, prm, q, dt_clip, dtv_);
@@ -110,15 +109,22 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
     double upd = 0.0;
     for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
       for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-        std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-        for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
-          if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
-          const double adt = alpha * dtv_.data()[o];
-          const double implicit = 1.0 / (1.0 + adt * vol[o] * a0);
-          q.p.data()[o] = q0_.p.data()[o] - adt * r.p.data()[o];
-          for (int c = 1; c < 4; ++c) q[c].data()[o] = q0_[c].data()[o] - adt * implicit * r[c].data()[o];
+        const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+        const int n = ob.extent(0);
+        const double* __restrict fl = fluid + o;
+        const double* __restrict dt = dtv_.data() + o;
+        const double* __restrict v = vol + o;
+        for (int c = 0; c < 4; ++c) {
+          double* __restrict x = q[c].data() + o;
+          const double* __restrict x0 = q0_[c].data() + o;
+          const double* __restrict rc = r[c].data() + o;
+          const double a0c = c == 0 ? 0.0 : a0;  // the BDF term acts on the momentum only
+          for (int i = 0; i < n; ++i) {
+            const double adt = alpha * dt[i];
+            x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
+          }
           if (stage == 3)
-            for (int c = 0; c < 4; ++c) upd = std::max(upd, std::fabs(q[c].data()[o] - q0_[c].data()[o]));
+            for (int i = 0; i < n; ++i) upd = std::max(upd, fl[i] * std::fabs(x[i] - x0[i]));
         }
       }
     if (stage == 3 && update) MPI_Allreduce(&upd, update, 1, MPI_DOUBLE, MPI_MAX, g.comm());

@@ -60,7 +60,7 @@ void smooth_residual(const NodeFlags& flags, double eps, int sweeps, FlowState& 
   const Grid& g = r.p.grid();
   const std::ptrdiff_t s0 = g.stride(0), s1 = g.stride(1), s2 = g.stride(2);
   const double inv_diag = 1.0 / (1.0 + 6.0 * eps);
-  const std::uint8_t* __restrict kind = flags.data();
+  const double* __restrict fluid = flags.fluid_mask();
   rhs.copy_from(r);
   const Box& ob = g.owned();
   // The iterate alternates between r and old, so that no sweep copies it.
@@ -77,7 +77,7 @@ void smooth_residual(const NodeFlags& flags, double eps, int sweeps, FlowState& 
           std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
           for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
             const double nb = x0[o - s0] + x0[o + s0] + x0[o - s1] + x0[o + s1] + x0[o - s2] + x0[o + s2];
-            x[o] = kind[o] == std::uint8_t(NodeKind::fluid) ? (b[o] + eps * nb) * inv_diag : 0.0;
+            x[o] = fluid[o] != 0.0 ? (b[o] + eps * nb) * inv_diag : 0.0;
           }
         }
     }

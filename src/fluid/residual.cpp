@@ -118,7 +118,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
 
 // Face fluxes of a rank's interior nodes, each face evaluated once, all three
 // directions fused into one pass that writes R once per node:
-//   R_p = sum_l F^l_{p+1/2} - F^l_{p-1/2}   (then masked and forced when kind != nullptr).
+//   R_p = sum_l F^l_{p+1/2} - F^l_{p-1/2}   (then masked and forced when fluid != nullptr).
 // The faces below the current row (y) and plane (z) are kept from the previous
 // row and plane.
 struct FluxWorkspace {
@@ -141,8 +141,8 @@ struct FluxWorkspace {
 };
 
 template <bool Rect>
-void fused_flux_sums(const Grid& g, const FluxInputs& in, const std::uint8_t* kind, const double* vol,
-                     const double force[3], FlowState& r) {
+void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, const double* vol, const double force[3],
+                     FlowState& r) {
   const Box b = interior_box(g);
   const int n0 = b.extent(0), n1 = b.extent(1);
   if (n0 <= 0 || n1 <= 0 || b.extent(2) <= 0) return;
@@ -173,18 +173,18 @@ void fused_flux_sums(const Grid& g, const FluxInputs& in, const std::uint8_t* ki
         const double* __restrict fzl = zlo[c] + zr;
         const double* __restrict fzh = zrow_hi[c];
         double* __restrict rc = R[c] + o;
-        if (kind == nullptr) {
+        if (fluid == nullptr) {
 #pragma omp simd
           for (int i = 0; i < n0; ++i) rc[i] = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
         } else {
           // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
-          const std::uint8_t* __restrict kd = kind + o;
+          const double* __restrict fl = fluid + o;
           const double* __restrict v = vol + o;
           const double fc = c == 0 ? 0.0 : force[c - 1];
 #pragma omp simd
           for (int i = 0; i < n0; ++i) {
             const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-            rc[i] = kd[i] == std::uint8_t(NodeKind::fluid) ? sum - v[i] * fc : 0.0;
+            rc[i] = fl[i] != 0.0 ? sum - v[i] * fc : 0.0;
           }
         }
       }
@@ -217,7 +217,7 @@ void zero_boundary_nodes(const Grid& g, FlowState& r) {
 }
 
 void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
-               const std::uint8_t* kind, FlowState& r) {
+               const double* fluid, FlowState& r) {
   const Grid& g = q.p.grid();
   FluxInputs in{};
   for (int l = 0; l < 3; ++l) {
@@ -237,9 +237,9 @@ void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidP
   zero_boundary_nodes(g, r);
   const double* vol = m.volume.data();
   if (m.rectilinear)
-    fused_flux_sums<true>(g, in, kind, vol, prm.body_force.data(), r);
+    fused_flux_sums<true>(g, in, fluid, vol, prm.body_force.data(), r);
   else
-    fused_flux_sums<false>(g, in, kind, vol, prm.body_force.data(), r);
+    fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), r);
 }
 
 }  // namespace
@@ -252,7 +252,7 @@ void compute_flux_sums(const Metrics& m, const DissipationClosure& closure, cons
 // NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f
 void compute_residual(const Metrics& m, const NodeFlags& flags, const DissipationClosure& closure,
                       const FluidParams& prm, const FlowState& q, FlowState& r) {
-  flux_sums(m, closure, prm, q, flags.data(), r);
+  flux_sums(m, closure, prm, q, flags.fluid_mask(), r);
 }
 
 void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, FlowState& r) {
