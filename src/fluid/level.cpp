@@ -47,31 +47,11 @@ void FluidLevel::apply_boundaries(const BoundaryConditions& bcs, const PseudoPro
   bc_.apply(bcs, pb.bdf, pb.steady ? nullptr : &qn, pb.steady || !pb.have_nm1 ? nullptr : &qnm1, q);
 }
 
-// NUMERICS §1.6.1 BDF2 physical-time term V (a0 X + a1 Q^n + a2 Q^{n-1}), momentum only (I_0).
-void FluidLevel::add_physical_time_term(const PseudoProblem& pb, const FlowState& x, FlowState& res) const {
-  const Grid& g = *grid_;
-  const BdfCoefficients& bdf = pb.bdf;
-  const double* __restrict vol = metrics_->volume.data();
-  const double* __restrict fluid = flags.fluid_mask();
-  const Box& ob = g.owned();
-  for (int c = 1; c < 4; ++c) {
-    double* __restrict rc = res[c].data();
-    const double* __restrict xc = x[c].data();
-    const double* __restrict xn = qn[c].data();
-    const double* __restrict xm = qnm1[c].data();
-    for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-        std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-        for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o)
-          rc[o] = fluid[o] != 0.0 ? rc[o] + vol[o] * (bdf.a0 * xc[o] + bdf.a1 * xn[o] + bdf.a2 * xm[o]) : rc[o];
-      }
-  }
-}
-
 void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool use_stage_start,
                           FlowState& res) const {
-  compute_residual(*metrics_, flags, closure_, prm, q, res);
-  if (!pb.steady) add_physical_time_term(pb, use_stage_start && prm.point_implicit ? q0_ : q, res);
+  // NUMERICS §1.6.1 BDF2 physical-time term, momentum only (I_0), in the flux pass.
+  const PhysicalTimeTerm time_term{pb.bdf, use_stage_start && prm.point_implicit ? &q0_ : &q, &qn, &qnm1};
+  compute_residual(*metrics_, flags, closure_, prm, q, res, pb.steady ? nullptr : &time_term);
   if (forcing)
     for (int c = 0; c < 4; ++c) {
       double* __restrict rc = res[c].data();

@@ -80,8 +80,6 @@ class FluidLevel {
   FlowState r;  // residual of the last evaluation
 
  private:
-  void add_physical_time_term(const PseudoProblem& pb, const FlowState& x, FlowState& r) const;
-
   const Grid* grid_;
   const Metrics* metrics_;
   DissipationClosure closure_;

@@ -142,7 +142,7 @@ struct FluxWorkspace {
 
 template <bool Rect>
 void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, const double* vol, const double force[3],
-                     FlowState& r) {
+                     const PhysicalTimeTerm* tt, FlowState& r) {
   const Box b = interior_box(g);
   const int n0 = b.extent(0), n1 = b.extent(1);
   if (n0 <= 0 || n1 <= 0 || b.extent(2) <= 0) return;
@@ -181,10 +181,22 @@ void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, c
           const double* __restrict fl = fluid + o;
           const double* __restrict v = vol + o;
           const double fc = c == 0 ? 0.0 : force[c - 1];
+          if (c == 0 || tt == nullptr) {
 #pragma omp simd
-          for (int i = 0; i < n0; ++i) {
-            const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-            rc[i] = fl[i] != 0.0 ? sum - v[i] * fc : 0.0;
+            for (int i = 0; i < n0; ++i) {
+              const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+              rc[i] = fl[i] != 0.0 ? sum - v[i] * fc : 0.0;
+            }
+          } else {
+            const double* __restrict x = (*tt->x)[c].data() + o;
+            const double* __restrict xn = (*tt->qn)[c].data() + o;
+            const double* __restrict xm = (*tt->qnm1)[c].data() + o;
+            const double a0 = tt->bdf.a0, a1 = tt->bdf.a1, a2 = tt->bdf.a2;
+#pragma omp simd
+            for (int i = 0; i < n0; ++i) {
+              const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+              rc[i] = fl[i] != 0.0 ? (sum - v[i] * fc) + v[i] * (a0 * x[i] + a1 * xn[i] + a2 * xm[i]) : 0.0;
+            }
           }
         }
       }
@@ -217,7 +229,7 @@ void zero_boundary_nodes(const Grid& g, FlowState& r) {
 }
 
 void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
-               const double* fluid, FlowState& r) {
+               const double* fluid, const PhysicalTimeTerm* tt, FlowState& r) {
   const Grid& g = q.p.grid();
   FluxInputs in{};
   for (int l = 0; l < 3; ++l) {
@@ -237,22 +249,22 @@ void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidP
   zero_boundary_nodes(g, r);
   const double* vol = m.volume.data();
   if (m.rectilinear)
-    fused_flux_sums<true>(g, in, fluid, vol, prm.body_force.data(), r);
+    fused_flux_sums<true>(g, in, fluid, vol, prm.body_force.data(), tt, r);
   else
-    fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), r);
+    fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), tt, r);
 }
 
 }  // namespace
 
 void compute_flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
                        FlowState& r) {
-  flux_sums(m, closure, prm, q, nullptr, r);
+  flux_sums(m, closure, prm, q, nullptr, nullptr, r);
 }
 
 // NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f
 void compute_residual(const Metrics& m, const NodeFlags& flags, const DissipationClosure& closure,
-                      const FluidParams& prm, const FlowState& q, FlowState& r) {
-  flux_sums(m, closure, prm, q, flags.fluid_mask(), r);
+                      const FluidParams& prm, const FlowState& q, FlowState& r, const PhysicalTimeTerm* time_term) {
+  flux_sums(m, closure, prm, q, flags.fluid_mask(), time_term, r);
 }
 
 void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, FlowState& r) {

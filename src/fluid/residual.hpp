@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fluid/params.hpp"
+#include "fluid/physical_time.hpp"
 #include "fluid/state.hpp"
 #include "grid/index.hpp"
 
@@ -20,11 +21,22 @@ struct DissipationClosure;
 /// first and last node of every non-periodic direction.
 Box interior_box(const Grid& grid);
 
-/// R(Q) on the owned nodes; R = 0 at every node that is not fluid. Q must have
-/// valid ghost values (exchanged, boundary conditions applied). R's ghost
-/// values are garbage on return. No allocation, no virtual calls.
+/// The physical-time term of the momentum equations, V (a0 X + a1 Q^n + a2 Q^{n-1})
+/// (NUMERICS §1.6.1 BDF2), added to R at the fluid nodes in the same pass as the fluxes.
+struct PhysicalTimeTerm {
+  BdfCoefficients bdf;
+  const FlowState* x;  // the state the a0 term acts on (Q, or the stage start when point implicit)
+  const FlowState* qn;
+  const FlowState* qnm1;
+};
+
+/// R(Q) on the owned nodes, plus the physical-time term if one is given; R = 0 at every node
+/// that is not fluid. Q must have valid ghost values (exchanged, boundary conditions applied).
+/// R's ghost values are garbage on return. No allocation after the first call on a grid size,
+/// no virtual calls.
 void compute_residual(const Metrics& metrics, const NodeFlags& flags, const DissipationClosure& closure,
-                      const FluidParams& params, const FlowState& q, FlowState& r);
+                      const FluidParams& params, const FlowState& q, FlowState& r,
+                      const PhysicalTimeTerm* time_term = nullptr);
 
 /// The face-flux sums of R(Q) alone (convective + pressure - viscous + dissipation) at every
 /// owned node whatever its kind: no mask, no body force. Summed over a set of nodes the fluxes
