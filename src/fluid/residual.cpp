@@ -40,7 +40,7 @@ struct FluxInputs {
 // rectilinear (Metrics::rectilinear), so S^l = S^l_l e_l and g^{rl} = 0 for
 // r != l: the same fluxes with the vanishing terms left out.
 template <int L, bool Rect>
-void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* __restrict closure) {
+void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* const closure[5]) {
   constexpr int A = (L + 1) % 3, B = (L + 2) % 3;
   const std::ptrdiff_t s = in.stride[L], sa = in.stride[A], sb = in.stride[B];
   const double* __restrict P = in.q[0] + o0;
@@ -54,10 +54,24 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
   const double* __restrict Gl = in.g[L][L] + o0;
   const double* __restrict Ga = in.g[L][A] + o0;
   const double* __restrict Gb = in.g[L][B] + o0;
-  // The closure codes as doubles: a byte in the loop below would make GCC choose 64 lanes
-  // (one zmm of bytes), and rows shorter than 64 faces would then run the scalar loop.
+  // NUMERICS §1.5.2: the closure's stencil rows (kDissipationStencil) and whether the
+  // second difference acts, looked up per face before the loop below. A byte in that loop
+  // would make GCC choose 64 lanes (one zmm of bytes), and rows shorter than 64 faces would
+  // then run the scalar loop.
   const std::uint8_t* __restrict code = in.code[L] + o0;
-  for (int i = 0; i < n; ++i) closure[i] = code[i];
+  double* __restrict c0 = closure[0];
+  double* __restrict c1 = closure[1];
+  double* __restrict c2 = closure[2];
+  double* __restrict c3 = closure[3];
+  double* __restrict second = closure[4];
+  for (int i = 0; i < n; ++i) {
+    const double* row = kDissipationStencil[code[i]];
+    c0[i] = row[0];
+    c1[i] = row[1];
+    c2[i] = row[2];
+    c3[i] = row[3];
+    second[i] = code[i] == 3 ? 0.0 : 1.0;  // off through walls
+  }
   double* __restrict fp = f[0];
   double* __restrict fu = f[1];
   double* __restrict fv = f[2];
@@ -79,13 +93,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     }
     // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
     const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * s2);
-    // NUMERICS §1.5.2 closure (kDissipationStencil) as selects, so that the loop vectorizes
-    const double cd = closure[i];
-    const double c0 = cd == 0.0 || cd == 2.0 ? -1.0 : 0.0;
-    const double c1 = cd == 0.0 ? 3.0 : cd == 1.0 ? 1.0 : cd == 2.0 ? 2.0 : 0.0;
-    const double c2 = cd == 0.0 ? -3.0 : cd == 1.0 ? -2.0 : cd == 2.0 ? -1.0 : 0.0;
-    const double c3 = cd == 0.0 || cd == 1.0 ? 1.0 : 0.0;
-    auto delta3 = [&](const double* Y) { return c0 * Y[i - s] + c1 * Y[i] + c2 * Y[i1] + c3 * Y[i1 + s]; };
+    auto delta3 = [&](const double* Y) { return c0[i] * Y[i - s] + c1[i] * Y[i] + c2[i] * Y[i1] + c3[i] * Y[i1 + s]; };
     // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
     auto viscous = [&](const double* Y) {
       double d = Gl[i] * (Y[i1] - Y[i]);
@@ -97,7 +105,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     };
     const double dm = e4m * lam;
     // Second-difference dissipation (coarse multigrid levels): -eps2 lambda (X_{p+1} - X_p), off through walls.
-    const double d2 = e2 * lam * (cd == 3.0 ? 0.0 : 1.0);  // a select of constants: no branch
+    const double d2 = e2 * lam * second[i];
     auto momentum = [&](const double* Y, double vm) {
       return vm * uf - viscous(Y) + dm * delta3(Y) - d2 * (Y[i1] - Y[i]);
     };
@@ -126,17 +134,20 @@ struct FluxWorkspace {
   double* x[4];
   double* y[2][4];
   double* z[2][4];  // planes of faces k -/+ 1/2, row j at offset j * n0
-  double* closure;  // face_fluxes' scratch row
+  double* closure[5];  // face_fluxes' scratch rows
   void size(int n0, int n1) {
     const std::size_t nx = std::size_t(n0) + 1, row = std::size_t(n0), plane = row * std::size_t(n1);
-    store.resize(4 * (nx + 2 * row + 2 * plane) + nx);
+    store.resize(4 * (nx + 2 * row + 2 * plane) + 5 * nx);
     double* p = store.data();
     for (int c = 0; c < 4; ++c, p += nx) x[c] = p;
     for (auto& yb : y)
       for (int c = 0; c < 4; ++c, p += row) yb[c] = p;
     for (auto& zb : z)
       for (int c = 0; c < 4; ++c, p += plane) zb[c] = p;
-    closure = p;
+    for (double*& c : closure) {
+      c = p;
+      p += nx;
+    }
   }
 };
 
