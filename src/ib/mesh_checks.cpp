@@ -221,8 +221,9 @@ void check_no_self_intersection(const SurfaceMesh& m, const SurfaceSource& src) 
     const Vec3 &a0 = m.vertices[A[0]], &a1 = m.vertices[A[1]], &a2 = m.vertices[A[2]];
     const Aabb& box = bins.triangle_box(int(ta));
     int hit = -1;
+    bool crossing = false;
     bins.for_each_near(box.lo, box.hi, [&](int tb) {
-      if (hit >= 0 || tb <= int(ta) || !bins.triangle_box(tb).overlaps(box)) return;
+      if (crossing || tb <= int(ta) || !bins.triangle_box(tb).overlaps(box)) return;
       const Tri& B = m.triangles[tb];
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
@@ -234,14 +235,24 @@ void check_no_self_intersection(const SurfaceMesh& m, const SurfaceSource& src) 
       const double eps = 1e-12 * L * L * L;
       const Vec3* ea[3][2] = {{&a0, &a1}, {&a1, &a2}, {&a2, &a0}};
       const Vec3* eb[3][2] = {{&b0, &b1}, {&b1, &b2}, {&b2, &b0}};
-      for (int e = 0; e < 3 && hit < 0; ++e)
+      for (int e = 0; e < 3 && !crossing; ++e)
         if (segment_crosses_triangle(*ea[e][0], *ea[e][1], b0, b1, b2, eps) ||
             segment_crosses_triangle(*eb[e][0], *eb[e][1], a0, a1, a2, eps))
+          hit = tb, crossing = true;
+      // Triangles without a common vertex that still meet touch: two faces or edges laid on each
+      // other without welded vertices. The inside is ambiguous there, as at a crossing.
+      for (int e = 0; e < 3 && hit < 0; ++e)
+        if (segment_meets_triangle(*ea[e][0], *ea[e][1], b0, b1, b2) ||
+            segment_meets_triangle(*eb[e][0], *eb[e][1], a0, a1, a2))
           hit = tb;
     });
     if (hit >= 0)
-      throw InputError(fmt::format("{}: the surface intersects itself: {} crosses {}", src.name,
-                                   src.triangle_label(int(ta)), src.triangle_label(hit)));
+      throw InputError(fmt::format("{}: the surface {} itself: {} {} {}{}", src.name,
+                                   crossing ? "intersects" : "touches", src.triangle_label(int(ta)),
+                                   crossing ? "crosses" : "touches", src.triangle_label(hit),
+                                   crossing ? ""
+                                            : " without a common vertex (parts laid on each other must be "
+                                              "separated or merged into one closed surface)"));
   }
 }
 

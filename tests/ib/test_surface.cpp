@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <tuple>
 
 #include "ib/mesh_checks.hpp"
 #include "ib/surface_io.hpp"
@@ -259,6 +260,17 @@ TEST(MeshChecks, SelfIntersection) {
   const std::string msg = input_error([&] { validate_surface(s); });
   EXPECT_NE(msg.find(path.string() + ": the surface intersects itself: triangle "), std::string::npos) << msg;
   EXPECT_NE(msg.find("(line "), std::string::npos) << msg;
+  // Touching without crossing and without a common vertex: a small cube laid on a face of the
+  // big one (face on face), and one laid along an edge of it (edge on edge).
+  for (const auto& [name, lo, hi] : {std::tuple{"face_on_face", Vec3(1, 0.25, 0.25), Vec3(1.5, 0.75, 0.75)},
+                                     std::tuple{"edge_on_edge", Vec3(1, 1, 0.2), Vec3(1.5, 1.5, 0.8)}}) {
+    const auto file = scratch() / (std::string(name) + ".stl");
+    write_stl_ascii(file, joined(box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1), 1), box_surface(lo, hi, 1)));
+    NamedSurface t = read_surface(file);
+    const std::string touch = input_error([&] { validate_surface(t); });
+    EXPECT_NE(touch.find(file.string() + ": the surface touches itself: triangle "), std::string::npos) << touch;
+    EXPECT_NE(touch.find("without a common vertex"), std::string::npos) << touch;
+  }
   // Thin and concave closed shapes touch nothing: a plate 1e-4 thick, a torus, a tube.
   for (SurfaceMesh ok : {box_surface(Vec3(0, 0, 0), Vec3(1, 1, 1e-4), 3), torus_surface(1.0, 0.2, 48, 16),
                          tube_surface(0.5, 0.52, 0.0, 1.0, 48, 4)})
