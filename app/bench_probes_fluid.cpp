@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "bench_probes.hpp"
@@ -109,6 +111,59 @@ const bool residual_probe = register_bench(
            {"stream_triad_bytes_per_s", triad},
            {"peak_flops_per_s", peak},
            {"residual_grid_nodes", nodes}};
+     }});
+
+// Resident memory of this process in bytes (Linux /proc), 0 where unavailable.
+double resident_bytes() {
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // in kB
+  return 0.0;
+}
+
+// Seconds per FAS V-cycle of the steady 129^3 cube on `comm` (median of 5 timings of two
+// cycles each, continuing from the state the previous ones left), and the memory the case
+// and its first cycles added to the process, per node (meaningful for the first case a
+// process builds only: a later one reuses the memory the allocator kept).
+struct CycleCost {
+  double seconds = 0.0, bytes_per_node = 0.0;
+};
+CycleCost multigrid_cycle_cost(MPI_Comm comm, int n) {
+  const double rss0 = resident_bytes();
+  verification::FlowCase c = verification::make_lid_cavity(comm, n, verification::lid_cavity_params(1000.0), 1.5);
+  c.solver->solve_steady(2, 0.0);  // warm-up: every buffer allocated
+  CycleCost out;
+  out.bytes_per_node = (resident_bytes() - rss0) / double(c.grid->node_count());
+  out.seconds = median_seconds(comm, 5, [&] { c.solver->solve_steady(2, 0.0); }) / 2.0;
+  return out;
+}
+
+const bool scaling_probe = register_bench(
+    {"scaling",
+     "strong scaling of the steady 129^3 lid-driven cube (Re = 1000, FAS multigrid V-cycles): the cycle on rank 0 "
+     "alone and on all ranks, and the memory per node",
+     [](MPI_Comm comm) {
+       const int n = 129;
+       // One rank alone first (the others wait), then all of them, in the same run.
+       MPI_Comm alone = MPI_COMM_NULL;
+       MPI_Comm_split(comm, mpi_rank(comm) == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+       CycleCost one;
+       if (alone != MPI_COMM_NULL) {
+         one = multigrid_cycle_cost(alone, n);
+         MPI_Comm_free(&alone);
+       }
+       MPI_Bcast(&one.seconds, 1, MPI_DOUBLE, 0, comm);
+       MPI_Bcast(&one.bytes_per_node, 1, MPI_DOUBLE, 0, comm);
+       BenchNumbers out{{"multigrid_cycle_s_1_rank", one.seconds},
+                        {"memory_bytes_per_node", one.bytes_per_node},
+                        {"scaling_grid_nodes", double(n) * n * n}};
+       const int ranks = mpi_size(comm);
+       if (ranks > 1) {
+         const CycleCost all = multigrid_cycle_cost(comm, n);
+         out.push_back({fmt::format("multigrid_cycle_s_{}_ranks", ranks), all.seconds});
+         out.push_back({fmt::format("speedup_{}_ranks", ranks), one.seconds / all.seconds});
+       }
+       return out;
      }});
 
 }  // namespace

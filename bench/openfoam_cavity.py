@@ -152,6 +152,10 @@ def run_logged(cmd, cwd, log):
     # Debian's OpenFOAM finds its etc/ files through WM_PROJECT_DIR.
     env = dict(os.environ)
     env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+    env.setdefault("OMP_NUM_THREADS", "1")
+    if os.geteuid() == 0:  # OpenMPI refuses root unless told (containers, CI), as scripts/env.sh does
+        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     with open(log, "w") as f:
         r = subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, env=env)
     if r.returncode != 0:
@@ -244,7 +248,7 @@ def run_hibmpm(out, ranks, log):
     wall = time.perf_counter() - t0
     with open(os.path.join(out, "results.json")) as f:
         rows = {r["metric"]: r for r in json.load(f)["cases"] if r["case"] == "cavity_re1000"}
-    return wall, rows["max_err"]["value"], rows["max_err"].get("pass", None)
+    return wall, rows["max_err"]["value"]
 
 
 def stats(xs):
@@ -273,11 +277,10 @@ def main():
     if a.ranks > 1:
         run_logged(["decomposePar", "-force"], case, os.path.join(case, "log.decomposePar"))
     hib, foam = [], []
-    hib_err = foam_err = None
-    foam_t = foam_steps = None
+    hib_err = foam_t = foam_steps = None
     for rep in range(a.repeats):
         if not a.openfoam_only:
-            w, hib_err, _ = run_hibmpm(os.path.join(a.out, "hibmpm"), a.ranks, os.path.join(a.out, f"hibmpm_{rep}.log"))
+            w, hib_err = run_hibmpm(os.path.join(a.out, "hibmpm"), a.ranks, os.path.join(a.out, f"hibmpm_{rep}.log"))
             hib.append(w)
             print(f"run {rep + 1}: hibmpm {w:.1f} s (max_err {hib_err:.4f})", flush=True)
         w, foam_t, foam_steps = run_openfoam(case, a.ranks, os.path.join(a.out, f"icoFoam_{rep}.log"))
@@ -286,28 +289,29 @@ def main():
     t_written, u = read_openfoam_u(case, a.n, a.ranks)
     foam_err = openfoam_max_err(u, a.n)
     steady = foam_t < a.end_time - 0.5 * dt
-    result = {"n_cells": a.n, "ranks": a.ranks, "repeats": a.repeats,
-              "openfoam": {"wall_s": stats(foam), "t_steady": foam_t, "steps": foam_steps, "steady": steady,
-                           "dt": dt, "ns_per_cell_step": 1e9 * statistics.median(foam) / (foam_steps * a.n ** 3),
-                           "max_err": foam_err[0], "max_err_u_vertical": foam_err[1],
-                           "max_err_v_horizontal": foam_err[2], "field_time": t_written}}
+    fm = statistics.median(foam)
+    result = {"cells": a.n ** 3, "ranks": a.ranks, "repeats": a.repeats,
+              "openfoam_wall_s": fm, "openfoam_wall_s_min": min(foam), "openfoam_wall_s_max": max(foam),
+              "openfoam_steady": steady, "openfoam_t_steady": foam_t, "openfoam_steps": foam_steps, "openfoam_dt": dt,
+              "openfoam_ns_per_cell_step": 1e9 * fm / (foam_steps * a.n ** 3), "openfoam_max_err": foam_err[0],
+              "openfoam_max_err_u_vertical": foam_err[1], "openfoam_max_err_v_horizontal": foam_err[2]}
+    if hib:
+        hm = statistics.median(hib)
+        result.update({"hibmpm_wall_s": hm, "hibmpm_wall_s_min": min(hib), "hibmpm_wall_s_max": max(hib),
+                       "hibmpm_max_err": hib_err, "cavity_time_to_solution_ratio": hm / fm})
     print("| code | grid | wall (s), median [min–max] | max_err vs A&K |")
     print("|---|---|---|---|")
     if hib:
-        result["hibmpm"] = {"wall_s": stats(hib), "max_err": hib_err}
-        print(f"| hibmpm | 65^3 nodes, tanh 1.5 | {statistics.median(hib):.1f} [{min(hib):.1f}–{max(hib):.1f}] "
-              f"| {hib_err:.4f} |")
-    print(f"| icoFoam | {a.n}^3 cells, uniform | {statistics.median(foam):.1f} [{min(foam):.1f}–{max(foam):.1f}] "
+        print(f"| hibmpm | 65^3 nodes, tanh 1.5 | {hm:.1f} [{min(hib):.1f}–{max(hib):.1f}] | {hib_err:.4f} |")
+    print(f"| icoFoam | {a.n}^3 cells, uniform | {fm:.1f} [{min(foam):.1f}–{max(foam):.1f}] "
           f"| {foam_err[0]:.4f} |")
     if not steady:
         print(f"warning: icoFoam did not reach max|dU/dt| < 1e-4 by t = {a.end_time}", file=sys.stderr)
-    if hib:
-        result["ratio"] = statistics.median(hib) / statistics.median(foam)
     with open(os.path.join(a.out, "result.json"), "w") as f:
         json.dump(result, f, indent=1)
     print(json.dumps(result))
     if hib:
-        print(f"ratio={result['ratio']:.4g}")
+        print(f"ratio={result['cavity_time_to_solution_ratio']:.4g}")
 
 
 if __name__ == "__main__":

@@ -1,13 +1,15 @@
 #!/usr/bin/python3
 """Pseudo-iterations and wall time per physical step of the dual time stepping.
 
-usage: bench/pseudo_iterations.py [--ranks N] [--steps S] [--out DIR] [--single-grid] [--tgv-results JSON]
+usage: bench/pseudo_iterations.py [--ranks N] [--steps S] [--grids N,N,...] [--out DIR] [--single-grid]
+                                  [--tgv-results JSON | --no-tgv]
 
 Runs, with build/bin/hibmpm, S physical steps of the lid-driven cube at
 Re = 1000 (cases/cavity_re1000.toml made unsteady, dt = h on the lid speed,
-so the convective CFL is 1 on every grid) on 33^3, 65^3 and 97^3 nodes, and
-of the 64^3 Taylor-Green vortex at Re = 1600 (dt = 0.05, through its
-validation case, always with multigrid), and prints one
+so the convective CFL is 1 on every grid) on the given node counts (default
+49^3, 97^3 and 193^3: the issue's 50^3 -> 200^3 at sizes the six-level
+multigrid divides), and of the 64^3 Taylor-Green vortex at Re = 1600
+(dt = 0.05, through its validation case, always with multigrid), and prints one
 markdown row per run and a JSON object as the last line. The first step (a
 BDF1 start from rest) is left out of the means.
 """
@@ -41,7 +43,9 @@ def main():
     ap.add_argument("--steps", type=int, default=6)
     ap.add_argument("--out", default="out/bench_pseudo_iterations")
     ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
+    ap.add_argument("--grids", default="49,97,193", help="node counts per direction, comma-separated")
     ap.add_argument("--tgv-results", help="results.json of an earlier `hibmpm validate tgv_re1600 --full` to reuse")
+    ap.add_argument("--no-tgv", action="store_true", help="the cavity runs only")
     a = ap.parse_args()
     levels = "1" if a.single_grid else "6"
     common = ["time.steady=false", f"time.max_steps={a.steps}", "time.end=1000", "solver.rel_tol=1e-3",
@@ -51,12 +55,18 @@ def main():
     print("| case | grid | dt | pseudo iterations per step | wall per step (s) |")
     print("|---|---|---|---|---|")
     cavity = os.path.join(ROOT, "cases/cavity_re1000.toml")
-    for n in (33, 65, 97):
+    for n in (int(g) for g in a.grids.split(",")):
         dt = 1.0 / (n - 1)
         it, wall, _ = run(cavity, common + [f"grid.nodes=[{n},{n},{n}]", f"time.dt={dt}", "solver.beta=10"],
                           os.path.join(a.out, f"cavity_{n}"), a.ranks)
         results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
         print(f"| cavity Re = 1000 | {n}^3 | {dt:.4g} | {it:.1f} | {wall:.2f} |", flush=True)
+    if not a.no_tgv:
+        results["tgv_64"] = taylor_green(a)
+    print(json.dumps({"ranks": a.ranks, "multigrid_levels": int(levels), "runs": results}))
+
+
+def taylor_green(a):
     # The Taylor-Green vortex needs its initial field, which case files do not hold: its validation case runs it.
     tgv_json = a.tgv_results
     if not tgv_json:
@@ -68,9 +78,8 @@ def main():
     with open(tgv_json) as f:
         rows = {r["metric"]: r["value"] for r in json.load(f)["cases"] if r["case"] == "tgv_re1600"}
     it, wall = rows["pseudo_iterations_per_step"], rows["wall_s_per_step"]
-    results["tgv_64"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
     print(f"| Taylor-Green Re = 1600 (multigrid) | 64^3 | 0.05 | {it:.1f} | {wall:.2f} |", flush=True)
-    print(json.dumps({"ranks": a.ranks, "multigrid_levels": int(levels), "runs": results}))
+    return {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
 
 
 if __name__ == "__main__":

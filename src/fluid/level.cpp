@@ -27,11 +27,13 @@ FluidLevel::FluidLevel(const Grid& grid, const Metrics& metrics, const BoundaryC
   closure_.build(flags, bcs);
   for (const BoundaryCondition& f : bcs.face)
     if (f.kind == BoundaryKind::outflow || f.kind == BoundaryKind::convective_outflow) closed_ = false;
+  if (closed_) fluid_volume_ = fluid_volume(metrics, flags);
 }
 
 void FluidLevel::flags_changed(const BoundaryConditions& bcs) {
   closure_.build(flags, bcs);
   ib_faces_.build(*metrics_, flags);
+  if (closed_) fluid_volume_ = fluid_volume(*metrics_, flags);
   int any = 0;
   for_each(grid_->owned(), [&](int i, int j, int k) { any |= flags(i, j, k) == NodeKind::ib; });
   MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT, MPI_MAX, grid_->comm());
@@ -59,7 +61,7 @@ void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool 
       for (std::size_t o = 0; o < res[c].size(); ++o) rc[o] += fc[o];
     }
   if (has_ib_ && prm.ib_volume_flux_correction) correct_ib_volume_flux(*metrics_, ib_faces_, prm, q, res);
-  if (closed_) remove_mass_imbalance(*metrics_, flags, res);
+  if (closed_) remove_mass_imbalance(*metrics_, flags, fluid_volume_, res);
 }
 
 void FluidLevel::flux_sums(const FluidParams& prm, FlowState& r) const {

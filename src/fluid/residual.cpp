@@ -278,26 +278,44 @@ void compute_residual(const Metrics& m, const NodeFlags& flags, const Dissipatio
   flux_sums(m, closure, prm, q, flags.fluid_mask(), time_term, r);
 }
 
-void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, FlowState& r) {
+namespace {
+// sum over the owned nodes of mask * x, row by row (the mask is 1 on fluid nodes, 0 elsewhere).
+double masked_sum(const Grid& g, const double* __restrict mask, const double* __restrict x) {
+  const Box& ob = g.owned();
+  const int n = ob.extent(0);
+  double s = 0.0;
+  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+      const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+#pragma omp simd reduction(+ : s)
+      for (int i = 0; i < n; ++i) s += mask[o + i] * x[o + i];
+    }
+  return s;
+}
+}  // namespace
+
+double fluid_volume(const Metrics& m, const NodeFlags& flags) {
+  double v = masked_sum(flags.grid(), flags.fluid_mask(), m.volume.data());
+  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_SUM, flags.grid().comm());
+  return v;
+}
+
+void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, double fluid_volume, FlowState& r) {
+  if (!(fluid_volume > 0.0)) return;
   const Grid& g = r.p.grid();
   const double* __restrict vol = m.volume.data();
-  const std::uint8_t* __restrict kind = flags.data();
+  const double* __restrict mask = flags.fluid_mask();
   double* __restrict rp = r.p.data();
+  double sum = masked_sum(g, mask, rp);
+  MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, g.comm());
+  const double mean = sum / fluid_volume;
   const Box& ob = g.owned();
-  double local[2] = {0.0, 0.0}, sum[2];
-  for_each(ob, [&](int i, int j, int k) {
-    const auto o = g.offset(i, j, k);
-    if (kind[o] != std::uint8_t(NodeKind::fluid)) return;
-    local[0] += rp[o];
-    local[1] += vol[o];
-  });
-  MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, g.comm());
-  if (!(sum[1] > 0.0)) return;
-  const double mean = sum[0] / sum[1];
-  for_each(ob, [&](int i, int j, int k) {
-    const auto o = g.offset(i, j, k);
-    if (kind[o] == std::uint8_t(NodeKind::fluid)) rp[o] -= vol[o] * mean;
-  });
+  const int n = ob.extent(0);
+  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+      const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+      for (int i = 0; i < n; ++i) rp[o + i] -= mask[o + i] * vol[o + i] * mean;
+    }
 }
 
 void IbFaceList::build(const Metrics& m, const NodeFlags& flags) {

@@ -50,8 +50,11 @@ void compute_flux_sums(const Metrics& metrics, const DissipationClosure& closure
 /// wall faces, which the central face flux makes O(h^2) but not zero, so the
 /// singular pressure problem has no steady solution and the pressure level
 /// drifts. Subtracting the volume-weighted mean, R_p -= V (sum R_p / sum V)
-/// over the fluid nodes, projects R_p onto the compatible range. Collective.
-void remove_mass_imbalance(const Metrics& metrics, const NodeFlags& flags, FlowState& r);
+/// over the fluid nodes, projects R_p onto the compatible range. `fluid_volume` is
+/// fluid_volume(metrics, flags), fixed while the flags are. Collective.
+void remove_mass_imbalance(const Metrics& metrics, const NodeFlags& flags, double fluid_volume, FlowState& r);
+/// Sum of the volumes of the fluid nodes over all ranks. Collective.
+double fluid_volume(const Metrics& metrics, const NodeFlags& flags);
 
 /// The faces between an owned fluid node and an IB node, with their areas: the faces of the
 /// NUMERICS §2.10 correction, found once per change of the flags so that the correction costs
