@@ -27,7 +27,9 @@ function(hibmpm_add_test name)
       set(tname ${name}.mpirun=${n})
       add_test(NAME ${tname} COMMAND ${HIBMPM_MPIEXEC} ${HIBMPM_MPIEXEC_FLAGS} -np ${n} $<TARGET_FILE:${name}>)
     endif()
+    # PROCESSORS: ctest -j counts the ranks, so parallel tests do not oversubscribe the cores.
     set_tests_properties(${tname} PROPERTIES
+      PROCESSORS ${n}
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
       LABELS "${labels}")
   endforeach()

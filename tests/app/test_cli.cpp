@@ -83,7 +83,7 @@ void expect_resume_matches(const std::string& run_args, const fs::path& full, co
 }  // namespace
 
 TEST(Cli, CheckPrintsTheResolvedCase) {
-  const Result r = run("check " + shipped("demo.toml").string());
+  const Result r = run("check " + shipped("lid_cavity.toml").string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("[solver]"), std::string::npos);
   EXPECT_NE(r.output.find("beta = 2.0"), std::string::npos) << r.output;
@@ -91,8 +91,8 @@ TEST(Cli, CheckPrintsTheResolvedCase) {
 }
 
 TEST(Cli, MisspelledKeyExits2NamingKeyAndLine) {
-  // demo.toml with a misspelled key added right after fluid.viscosity.
-  std::ifstream in(shipped("demo.toml"));
+  // lid_cavity.toml with a misspelled key added right after fluid.viscosity.
+  std::ifstream in(shipped("lid_cavity.toml"));
   std::string text, line;
   int lineno = 0, typo_line = 0;
   while (std::getline(in, line)) {
@@ -114,11 +114,11 @@ TEST(Cli, MisspelledKeyExits2NamingKeyAndLine) {
 }
 
 TEST(Cli, BadSetValueExits2) {
-  const Result r = run("check " + shipped("demo.toml").string() + " --set solver.cfl=-1");
+  const Result r = run("check " + shipped("lid_cavity.toml").string() + " --set solver.cfl=-1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--set solver.cfl=-1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("out of range"), std::string::npos) << r.output;
-  const Result t = run("check " + shipped("demo.toml").string() + " --set grid.nodes=big");
+  const Result t = run("check " + shipped("lid_cavity.toml").string() + " --set grid.nodes=big");
   EXPECT_EQ(t.code, 2);
   EXPECT_NE(t.output.find("not a valid TOML value for 'grid.nodes'"), std::string::npos) << t.output;
 }
@@ -146,7 +146,7 @@ TEST(Cli, BadInputWritesNothing) {
 TEST(Cli, BlowUpExits3WithLocationAndAdvice) {
   const fs::path out = scratch() / "blowup";
   fs::remove_all(out);
-  const Result r = run("run " + shipped("demo.toml").string() + " --out " + out.string() +
+  const Result r = run("run " + shipped("lid_cavity.toml").string() + " --out " + out.string() +
                        " --quiet --set solver.cfl=50 --set solver.vnn=50 --set solver.residual_smoothing=false "
                        "--set solver.multigrid_levels=1");
   EXPECT_EQ(r.code, 3) << r.output;
@@ -458,7 +458,7 @@ TEST(Cli, SolidStepBeyondItsStableStepWithoutSubcyclingIsRefused) {
 TEST(Cli, SteadyRunStopsAtTheAbsoluteResidualTolerance) {
   const fs::path out = scratch() / "abs_tol";
   fs::remove_all(out);
-  const Result r = run("run " + shipped("demo.toml").string() + " --quiet --out " + out.string() +
+  const Result r = run("run " + shipped("lid_cavity.toml").string() + " --quiet --out " + out.string() +
                        " --set grid.nodes=[17,17,17] --set solver.abs_tol=1e-3");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"converged\""), std::string::npos);
