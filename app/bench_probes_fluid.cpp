@@ -1,9 +1,10 @@
-// Performance probe of the flow solver: one residual evaluation (halo
-// exchange, boundary conditions, convective, pressure, viscous and JST
+// Performance probes of the flow solver. `residual`: one residual evaluation
+// (halo exchange, boundary conditions, convective, pressure, viscous and JST
 // fluxes, compatibility correction) on the 64^3 lid-driven cube, in node
-// updates per second, and its place under the roofline of this machine:
-// the STREAM triad bandwidth and the peak flop rate measured in the same
-// run. Run under mpirun for 2 ranks.
+// updates per second, and its place under the roofline of this machine: the
+// STREAM triad bandwidth and the peak flop rate measured in the same run.
+// `scaling`: multigrid cycles of the 129^3 cube on one rank and on all, and
+// the memory per node. Run under mpirun for 2 ranks.
 #include <fmt/format.h>
 #include <mpi.h>
 
@@ -123,8 +124,8 @@ double resident_bytes() {
 
 // Seconds per FAS V-cycle of the steady 129^3 cube on `comm` (median of 5 timings of two
 // cycles each, continuing from the state the previous ones left), and the memory the case
-// and its first cycles added to the process, per node (meaningful for the first case a
-// process builds only: a later one reuses the memory the allocator kept).
+// and its first cycles added to the process, per node. Exact only for the first case the
+// process builds (`hibmpm bench scaling` alone): a later one reuses memory the allocator kept.
 struct CycleCost {
   double seconds = 0.0, bytes_per_node = 0.0;
 };
