@@ -191,8 +191,7 @@ def read_openfoam_u(case, n, ranks):
     body = text[text.index("internalField"):]
     count = int(re.search(r"List<vector>\s*(\d+)", body).group(1))
     start = body.index("(", body.index(str(count))) + 1
-    vals = np.array(re.findall(r"\(([^()]*)\)", body[start:])[:count], dtype=object)
-    u = np.array([list(map(float, v.split())) for v in vals])
+    u = np.array([v.split() for v in re.findall(r"\(([^()]*)\)", body[start:])[:count]], dtype=float)
     return float(latest), u.reshape(n, n, n, 3)  # [k][j][i]: blockMesh numbers x fastest
 
 

@@ -24,10 +24,9 @@ FluidLevel::FluidLevel(const Grid& grid, const Metrics& metrics, const BoundaryC
       rhs_(grid, "irs_rhs_"),
       old_(grid, "irs_old_"),
       dtv_(grid, "dtau_over_volume") {
-  closure_.build(flags, bcs);
   for (const BoundaryCondition& f : bcs.face)
     if (f.kind == BoundaryKind::outflow || f.kind == BoundaryKind::convective_outflow) closed_ = false;
-  if (closed_) fluid_volume_ = fluid_volume(metrics, flags);
+  flags_changed(bcs);
 }
 
 void FluidLevel::flags_changed(const BoundaryConditions& bcs) {

@@ -279,7 +279,8 @@ void compute_residual(const Metrics& m, const NodeFlags& flags, const Dissipatio
 }
 
 namespace {
-// sum over the owned nodes of mask * x, row by row (the mask is 1 on fluid nodes, 0 elsewhere).
+// Sum over the owned nodes of all ranks of mask * x, row by row (the mask is 1 on fluid
+// nodes, 0 elsewhere). Collective.
 double masked_sum(const Grid& g, const double* __restrict mask, const double* __restrict x) {
   const Box& ob = g.owned();
   const int n = ob.extent(0);
@@ -290,14 +291,13 @@ double masked_sum(const Grid& g, const double* __restrict mask, const double* __
 #pragma omp simd reduction(+ : s)
       for (int i = 0; i < n; ++i) s += mask[o + i] * x[o + i];
     }
+  MPI_Allreduce(MPI_IN_PLACE, &s, 1, MPI_DOUBLE, MPI_SUM, g.comm());
   return s;
 }
 }  // namespace
 
 double fluid_volume(const Metrics& m, const NodeFlags& flags) {
-  double v = masked_sum(flags.grid(), flags.fluid_mask(), m.volume.data());
-  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_SUM, flags.grid().comm());
-  return v;
+  return masked_sum(flags.grid(), flags.fluid_mask(), m.volume.data());
 }
 
 void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, double fluid_volume, FlowState& r) {
@@ -306,8 +306,7 @@ void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, double flui
   const double* __restrict vol = m.volume.data();
   const double* __restrict mask = flags.fluid_mask();
   double* __restrict rp = r.p.data();
-  double sum = masked_sum(g, mask, rp);
-  MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, g.comm());
+  const double sum = masked_sum(g, mask, rp);
   const double mean = sum / fluid_volume;
   const Box& ob = g.owned();
   const int n = ob.extent(0);
