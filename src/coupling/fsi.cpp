@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "fluid/state.hpp"
+#include "util/errors.hpp"
 
 namespace hibmpm {
 
@@ -115,6 +116,18 @@ double norm(const std::vector<double>& x) {
 }  // namespace
 
 CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
+  const std::vector<double> level_n = save();
+  try {
+    return coupled_step(solver, dt);
+  } catch (const StepInterrupted&) {
+    // The fluid went back to level n itself; the bodies and the wrenches (changed by every
+    // sub-iteration) go back too, so the checkpoint written now is that of the last step.
+    restore(level_n);
+    throw;
+  }
+}
+
+CouplingReport RigidBodyCoupling::coupled_step(FluidSolver& solver, double dt) {
   CouplingReport rep;
   const double t1 = solver.time() + dt;
   const std::vector<double> w_n = stacked(wrench_);

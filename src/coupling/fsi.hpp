@@ -80,7 +80,8 @@ class RigidBodyCoupling {
   /// Places the free bodies at their current state (call before the first update of ib).
   void place_bodies();
   /// One coupled physical step of size dt: leaves the fluid at t + dt, the bodies at t + dt and
-  /// the IB classified for their new position. Throws NumericalError if the fluid blows up.
+  /// the IB classified for their new position. Throws NumericalError if the fluid blows up, and
+  /// StepInterrupted with fluid and bodies back at level n if a stop request ends the step.
   CouplingReport step(FluidSolver& solver, double dt);
 
   int count() const { return static_cast<int>(bodies_.size()); }
@@ -94,6 +95,7 @@ class RigidBodyCoupling {
   bool restore(const std::vector<double>& data);
 
  private:
+  CouplingReport coupled_step(FluidSolver& solver, double dt);
   /// The rigid step from level n under the wrenches W (stacked), placed into the IB.
   std::vector<RigidBody> advance(const std::vector<double>& w, double dt) const;
   void place(const std::vector<RigidBody>& moved, double dt);

@@ -160,6 +160,7 @@ class Run {
     FluidParams params = solver_params(cfg_, scale_);
     params.ib_volume_flux_correction = bodies_->volume_flux_correction();
     solver_ = std::make_unique<FluidSolver>(*grid_, *metrics_, params, solver_boundaries(cfg_, *file_, scale_));
+    solver_->set_interrupt_check([comm = comm_] { return stop_requested(comm); });
     probes_ = locate_probes(cfg_, *si_grid_);
     if (root_ && !resume_) write_file_atomic(out_ / kCaseCopyName, file_->resolved());
   }
@@ -208,9 +209,13 @@ class Run {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_summary(status, last, wall);
     if (status == "interrupted")
-      throw Interrupted(fmt::format("stopped at step {} (t = {:.6g} s); checkpoint written; continue with `hibmpm "
-                                    "run --resume {}`",
-                                    solver_->step_count(), sim_time(), out_.string()));
+      throw Interrupted(
+          fmt::format("stopped at step {} (t = {:.6g} s){}; checkpoint written; continue with `hibmpm run --resume {}`",
+                      solver_->step_count(), sim_time(),
+                      abandoned_ < 0 ? ""
+                                     : fmt::format("; step {} was abandoned after {} pseudo iterations",
+                                                   solver_->step_count() + 1, abandoned_),
+                      out_.string()));
     if (root_ && !quiet)
       fmt::print(stderr, "{}: {} after {}, wall {}; results in {}\n", cfg_.name, status,
                  cfg_.time.steady ? fmt::format("{} pseudo iterations", total_pseudo_)
@@ -246,7 +251,12 @@ class Run {
     const long long total = std::llround(cfg_.time.end / cfg_.time.dt);
     const long long cap = cfg_.time.max_steps > 0 ? std::min(total, cfg_.time.max_steps) : total;
     while (solver_->step_count() < cap) {
-      last = bodies_->advance(*solver_, dt);
+      try {
+        last = bodies_->advance(*solver_, dt);
+      } catch (const StepInterrupted& e) {
+        abandoned_ = e.pseudo_iterations;
+        return "interrupted";
+      }
       bodies_->sample(*solver_);
       total_pseudo_ += last.pseudo_iterations;
       after_step(last);
@@ -443,6 +453,7 @@ class Run {
   std::unique_ptr<TimeSeries> pvd_, surface_pvd_;
   std::unique_ptr<FlowBodies> bodies_;
   std::unique_ptr<FlowState> si_fields_;
+  int abandoned_ = -1;  // pseudo iterations of a step a stop request abandoned (-1: none)
   std::vector<std::pair<double, long long>> outputs_;  // (time in s, step) of every field output
   long long total_pseudo_ = 0, pseudo_step_ = 0;
 };

@@ -128,6 +128,10 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
     return rep.converged || m >= max_iterations;
   };
   for (;; ++m) {
+    if (!pb.steady && interrupt_ && interrupt_()) {
+      fine_.q.copy_from(fine_.qn);  // level n untouched until the step completes
+      throw StepInterrupted(m);
+    }
     if (!fine_.runge_kutta_iteration(params_, bcs_, pb, converged, &update)) return rep;
     if (mg_) mg_->correct(fine_, params_, bcs_, pb, params_.multigrid_cycle);
   }

@@ -4,6 +4,7 @@
 // four-stage Runge-Kutta in pseudo time with local steps, point-implicit
 // physical-time term, JST dissipation, implicit residual smoothing, and the
 // per-step convergence test of §1.7.
+#include <functional>
 #include <memory>
 
 #include "fluid/level.hpp"
@@ -65,8 +66,13 @@ class FluidSolver {
   void initialize();
 
   /// One physical step of size dt, pseudo-iterated to convergence (§1.7).
-  /// Throws NumericalError on NaN/Inf or residual blow-up.
+  /// Throws NumericalError on NaN/Inf or residual blow-up, and StepInterrupted (state back at
+  /// level n, nothing else changed) when the interrupt check says so.
   StepReport step(double dt);
+
+  /// Asked (collectively) before every pseudo iteration of a physical step, so that a stop
+  /// request does not wait for a step that may take minutes. Empty: never.
+  void set_interrupt_check(std::function<bool()> requested) { interrupt_ = std::move(requested); }
 
   /// Pseudo-time iterations of the steady equations (no physical-time term)
   /// until ||R_v/V|| drops by relative_drop (and div < tol_divergence) or
@@ -104,6 +110,7 @@ class FluidSolver {
   BoundaryConditions bcs_;
   FluidLevel fine_;
   std::unique_ptr<Multigrid> mg_;  // null: single grid
+  std::function<bool()> interrupt_;
   double time_ = 0.0, dt_prev_ = 0.0;
   int steps_ = 0;
   bool have_nm1_ = false;

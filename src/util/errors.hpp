@@ -33,4 +33,13 @@ class Interrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A physical step abandoned on a stop request, part way through its pseudo iterations: the
+/// fluid is back at level n, so the run can write the checkpoint of the last completed step.
+class StepInterrupted : public std::runtime_error {
+ public:
+  explicit StepInterrupted(int pseudo_iterations)
+      : std::runtime_error("physical step abandoned on a stop request"), pseudo_iterations(pseudo_iterations) {}
+  int pseudo_iterations;  // of the abandoned fluid solve
+};
+
 }  // namespace hibmpm

@@ -1,6 +1,7 @@
 #pragma once
-// SIGINT/SIGTERM request a clean stop: the run loop checks the flag once per
-// step, writes a checkpoint and exits 130.
+// SIGINT/SIGTERM request a clean stop: the fluid solver checks the flag before
+// every pseudo iteration of a physical step (abandoning the step back to level n),
+// the run loop after every step; the run writes a checkpoint and exits 130.
 #include <mpi.h>
 
 namespace hibmpm {

@@ -12,7 +12,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <chrono>
 #include <thread>
@@ -58,6 +61,35 @@ int count_lines(const fs::path& p) {
   int n = 0;
   while (std::getline(in, l)) ++n;
   return n;
+}
+
+std::string slurp(const fs::path& p) {
+  std::stringstream s;
+  s << std::ifstream(p).rdbuf();
+  return s.str();
+}
+
+// Starts hibmpm with `args`, sends it SIGINT once `ready()` holds (polled for at most 30 s) and
+// returns its exit code (-1 if it did not exit normally) and its output.
+Result interrupt_when(const std::vector<std::string>& args, const std::function<bool()>& ready) {
+  const fs::path log = scratch() / ("interrupt_" + std::to_string(getpid()) + ".log");
+  const pid_t pid = fork();
+  if (pid < 0) return {-1, "fork failed"};
+  if (pid == 0) {
+    std::vector<std::string> full = {HIBMPM_EXE};
+    full.insert(full.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : full) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (FILE* f = std::freopen(log.c_str(), "w", stdout)) dup2(fileno(f), STDERR_FILENO);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  for (int wait = 0; wait < 300 && !ready(); ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(log)};
 }
 
 // A short periodic-channel run: small grid, few steps.
@@ -195,26 +227,11 @@ TEST(Cli, SigintWritesCheckpointExits130AndResumes) {
   fs::remove_all(dir);
   fs::remove_all(ref);
   const std::string c = shipped("channel.toml").string();
-  const std::vector<std::string> args = {HIBMPM_EXE, "run", c, "--quiet", "--out", dir.string(),
-                                         "--set", "grid.nodes=[4,4,17]", "--set", "output.checkpoint_every=0",
-                                         "--set", "solver.max_pseudo_iterations=60"};
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
   // Interrupt once the run is stepping (its series has rows).
-  for (int wait = 0; wait < 300 && count_lines(dir / "series.csv") < 3; ++wait)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  kill(pid, SIGINT);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const Result stop = interrupt_when({"run", c, "--quiet", "--out", dir.string(), "--set", "grid.nodes=[4,4,17]",
+                                      "--set", "output.checkpoint_every=0", "--set", "solver.max_pseudo_iterations=60"},
+                                     [&] { return count_lines(dir / "series.csv") >= 3; });
+  EXPECT_EQ(stop.code, 130) << stop.output;
   ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
   const long long stopped = hibmpm::read_checkpoint(dir / "checkpoint.bin").step;
   EXPECT_GT(stopped, 0);
@@ -230,6 +247,46 @@ TEST(Cli, SigintWritesCheckpointExits130AndResumes) {
   const auto b = hibmpm::read_checkpoint(ref / "checkpoint.bin");
   EXPECT_EQ(a.step, stopped + 2);
   for (const char* name : {"q.p", "q.u", "q.w"}) EXPECT_EQ(a.array(name, dir), b.array(name, ref)) << name;
+}
+
+// A stop request does not wait for the end of a step that may take minutes: the step is
+// abandoned part way through its pseudo iterations (fluid alone) or its coupling
+// sub-iterations (settling sphere), and the checkpoint written is byte for byte the one of
+// the last completed step, so the resume of the uninterrupted run (tested above) applies.
+TEST(Cli, StopRequestAbandonsALongStepAndKeepsTheLastStepsCheckpoint) {
+  // Tolerances no iterate meets and budgets no run exhausts: only the signal ends the step.
+  const std::vector<std::string> endless = {
+      "--set", "solver.rel_tol=1e-300",           "--set", "solver.abs_tol=1e-300",
+      "--set", "solver.div_tol=1e-300",           "--set", "coupling.tolerance=1e-300",
+      "--set", "coupling.max_iterations=1000000", "--set", "time.max_steps=9"};
+  struct Variant {
+    const char* name;
+    std::string case_file, sets, budget;
+  };
+  for (const Variant& v :
+       {Variant{"channel", shipped("channel.toml").string(), "--set grid.nodes=[4,4,17]", "100000000"},
+        Variant{"settling sphere", shipped("tencate_E4.toml").string(),
+                "--set grid.nodes=[13,13,25] --set body[0].triangles=320", "40"}}) {
+    SCOPED_TRACE(v.name);
+    const fs::path dir = scratch() / (std::string("abandon_") + (v.name[0] == 'c' ? "channel" : "sphere"));
+    fs::remove_all(dir);
+    Result r = run("run " + v.case_file + " --quiet --out " + dir.string() + " " + v.sets +
+                   " --set output.checkpoint_every=0 --set solver.max_pseudo_iterations=60 --set time.max_steps=2");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string before = slurp(dir / "checkpoint.bin");
+    const int rows = count_lines(dir / "series.csv");
+    std::vector<std::string> args = {"run", "--resume", dir.string(), "--set",
+                                     "solver.max_pseudo_iterations=" + v.budget};
+    args.insert(args.end(), endless.begin(), endless.end());
+    // Long enough for the sphere's step to be several sub-iterations in.
+    const auto start = std::chrono::steady_clock::now();
+    r = interrupt_when(args, [&] { return std::chrono::steady_clock::now() - start > std::chrono::seconds(4); });
+    EXPECT_EQ(r.code, 130) << r.output;
+    EXPECT_NE(r.output.find("stopped at step 2"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("step 3 was abandoned after"), std::string::npos) << r.output;
+    EXPECT_TRUE(slurp(dir / "checkpoint.bin") == before) << "the checkpoint changed";
+    EXPECT_EQ(count_lines(dir / "series.csv"), rows);
+  }
 }
 
 // Solid-only case (no [grid], no [fluid]): the shipped inflation case, shortened, writes the
@@ -290,12 +347,6 @@ std::vector<double> csv_column(const fs::path& path, const std::string& name) {
       if (c == index) values.push_back(std::stod(cell));
   }
   return values;
-}
-
-std::string slurp(const fs::path& p) {
-  std::stringstream s;
-  s << std::ifstream(p).rdbuf();
-  return s.str();
 }
 
 // VTK's own reader on an output file (tests/io/read_vtk.py); 0 when it matches `expect`.

@@ -1,10 +1,15 @@
 // Body surfaces: built-in generators (closed, outward, right volume), rigid transforms, exact
 // STL (ASCII, binary) and OBJ round trips, and every check on a small broken file written here.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <tuple>
@@ -190,6 +195,80 @@ TEST(SurfaceIo, SyntaxErrorsNameFileAndLine) {
   write_text(other, "ply\n");
   msg = input_error([&] { read_surface(other); });
   EXPECT_NE(msg.find("unknown surface format"), std::string::npos) << msg;
+}
+
+// The damaged-file catalogue of docs/robustness.md for STL and OBJ alike: empty, truncated,
+// binary garbage, a wrong triangle count in the binary header, NaN or Inf coordinates.
+TEST(SurfaceIo, EmptyTruncatedGarbageWrongCountAndNonFiniteFilesAreRefused) {
+  auto refused = [](const std::filesystem::path& p) {
+    return input_error([&] {
+      NamedSurface s = read_surface(p);
+      validate_surface(s);
+    });
+  };
+  for (const char* name : {"empty.stl", "empty.obj"}) {
+    write_text(scratch() / name, "");
+    const std::string msg = refused(scratch() / name);
+    EXPECT_NE(msg.find(name), std::string::npos) << msg;
+    EXPECT_TRUE(msg.find("no triangles") != std::string::npos || msg.find("not an STL file") != std::string::npos)
+        << msg;
+  }
+  const auto only_vertices = scratch() / "only_vertices.obj";
+  write_text(only_vertices, "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  EXPECT_NE(refused(only_vertices).find("the surface has no triangles"), std::string::npos);
+
+  // A valid binary STL, then copies with its tail cut off, with garbage bytes, and with a
+  // header that promises one triangle more than the file holds.
+  const SurfaceMesh m = icosphere(2, 0.5);
+  const auto good = scratch() / "good_binary.stl";
+  write_stl_binary(good, m);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto write_bytes = [](const std::filesystem::path& p, const std::string& b) {
+    std::ofstream(p, std::ios::binary) << b;
+  };
+  const auto truncated = scratch() / "truncated_binary.stl";
+  write_bytes(truncated, bytes.substr(0, bytes.size() - 17));
+  EXPECT_NE(refused(truncated).find("does not match its triangle count"), std::string::npos);
+
+  std::string wrong = bytes;
+  const std::uint32_t more = std::uint32_t(m.triangles.size() + 1);
+  std::memcpy(wrong.data() + 80, &more, 4);
+  const auto wrong_count = scratch() / "wrong_count.stl";
+  write_bytes(wrong_count, wrong);
+  const std::string count_msg = refused(wrong_count);
+  EXPECT_NE(count_msg.find(wrong_count.string()), std::string::npos) << count_msg;
+  EXPECT_NE(count_msg.find("does not match its triangle count"), std::string::npos) << count_msg;
+
+  std::string garbage(4096, '\0');
+  for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = char((i * 2654435761u) >> 13);
+  for (const char* name : {"garbage.stl", "garbage.obj"}) {
+    write_bytes(scratch() / name, garbage);
+    EXPECT_NE(refused(scratch() / name), "") << name;
+  }
+
+  std::string nan_binary = bytes;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan_binary.data() + 84 + 50 * 3 + 12 + 4, &nan, 4);  // triangle 4, vertex 1, y
+  const auto nan_stl = scratch() / "nan_binary.stl";
+  write_bytes(nan_stl, nan_binary);
+  EXPECT_NE(refused(nan_stl).find("triangle 4: non-finite vertex coordinate"), std::string::npos);
+
+  for (const char* value : {"nan", "inf", "-Infinity", "1e999"}) {
+    const auto ascii = scratch() / "nonfinite.stl";
+    write_text(ascii, fmt::format("solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 {} 0\n"
+                                  "   vertex 0 1 0\n  endloop\n endfacet\nendsolid x\n",
+                                  value));
+    std::string msg = refused(ascii);
+    EXPECT_NE(msg.find(ascii.string() + ":5: '" + value + "' is not a finite number"), std::string::npos) << msg;
+    const auto obj = scratch() / "nonfinite.obj";
+    write_text(obj, fmt::format("v 0 0 0\nv {} 0 0\nv 0 1 0\nf 1 2 3\n", value));
+    msg = refused(obj);
+    EXPECT_NE(msg.find(obj.string() + ":2: '" + value + "' is not a finite number"), std::string::npos) << msg;
+  }
 }
 
 TEST(MeshChecks, OpenBox) {
