@@ -69,14 +69,17 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// Starts hibmpm with `args`, sends it SIGINT once `ready()` holds (polled for at most 30 s) and
-// returns its exit code (-1 if it did not exit normally) and its output.
-Result interrupt_when(const std::vector<std::string>& args, const std::function<bool()>& ready) {
+// Starts hibmpm with `args` (under mpiexec for ranks > 1), sends SIGINT to it (or to mpiexec,
+// which forwards it) once `ready()` holds (polled for at most 30 s) and returns the exit code
+// (-1 if it did not exit normally) and the output.
+Result interrupt_when(const std::vector<std::string>& args, const std::function<bool()>& ready, int ranks = 1) {
   const fs::path log = scratch() / ("interrupt_" + std::to_string(getpid()) + ".log");
   const pid_t pid = fork();
   if (pid < 0) return {-1, "fork failed"};
   if (pid == 0) {
-    std::vector<std::string> full = {HIBMPM_EXE};
+    std::vector<std::string> full;
+    if (ranks > 1) full = {HIBMPM_MPIEXEC, "--oversubscribe", "-np", std::to_string(ranks)};
+    full.push_back(HIBMPM_EXE);
     full.insert(full.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (auto& a : full) argv.push_back(a.data());
@@ -262,16 +265,20 @@ TEST(Cli, StopRequestAbandonsALongStepAndKeepsTheLastStepsCheckpoint) {
   struct Variant {
     const char* name;
     std::string case_file, sets, budget;
+    int ranks;
   };
   for (const Variant& v :
-       {Variant{"channel", shipped("channel.toml").string(), "--set grid.nodes=[4,4,17]", "100000000"},
-        Variant{"settling sphere", shipped("tencate_E4.toml").string(),
-                "--set grid.nodes=[13,13,25] --set body[0].triangles=320", "40"}}) {
+       {Variant{"channel", shipped("channel.toml").string(), "--set grid.nodes=[4,4,17]", "100000000", 1},
+        Variant{"sphere", shipped("tencate_E4.toml").string(),
+                "--set grid.nodes=[13,13,25] --set body[0].triangles=320", "40", 1},
+        Variant{"sphere_2_ranks", shipped("tencate_E4.toml").string(),
+                "--set grid.nodes=[13,13,25] --set body[0].triangles=320", "40", 2}}) {
     SCOPED_TRACE(v.name);
-    const fs::path dir = scratch() / (std::string("abandon_") + (v.name[0] == 'c' ? "channel" : "sphere"));
+    const fs::path dir = scratch() / (std::string("abandon_") + v.name);
     fs::remove_all(dir);
     Result r = run("run " + v.case_file + " --quiet --out " + dir.string() + " " + v.sets +
-                   " --set output.checkpoint_every=0 --set solver.max_pseudo_iterations=60 --set time.max_steps=2");
+                       " --set output.checkpoint_every=0 --set solver.max_pseudo_iterations=60 --set time.max_steps=2",
+                   v.ranks);
     ASSERT_EQ(r.code, 0) << r.output;
     const std::string before = slurp(dir / "checkpoint.bin");
     const int rows = count_lines(dir / "series.csv");
@@ -280,8 +287,12 @@ TEST(Cli, StopRequestAbandonsALongStepAndKeepsTheLastStepsCheckpoint) {
     args.insert(args.end(), endless.begin(), endless.end());
     // Long enough for the sphere's step to be several sub-iterations in.
     const auto start = std::chrono::steady_clock::now();
-    r = interrupt_when(args, [&] { return std::chrono::steady_clock::now() - start > std::chrono::seconds(4); });
-    EXPECT_EQ(r.code, 130) << r.output;
+    r = interrupt_when(
+        args, [&] { return std::chrono::steady_clock::now() - start > std::chrono::seconds(4); }, v.ranks);
+    // Under mpiexec the ranks exit 130; Open MPI's mpiexec, signalled itself, exits 1.
+    if (v.ranks == 1) {
+      EXPECT_EQ(r.code, 130) << r.output;
+    }
     EXPECT_NE(r.output.find("stopped at step 2"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("step 3 was abandoned after"), std::string::npos) << r.output;
     EXPECT_TRUE(slurp(dir / "checkpoint.bin") == before) << "the checkpoint changed";
