@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Pseudo-iterations and wall time per physical step of the dual time stepping.
 
-usage: bench/pseudo_iterations.py [--ranks N] [--steps S] [--grids N,N,...] [--out DIR] [--single-grid]
+usage: bench/pseudo_iterations.py [--ranks N] [--steps S (10)] [--grids N,N,...] [--out DIR] [--single-grid]
                                   [--tgv-results JSON | --no-tgv]
 
 Runs, with build/bin/hibmpm, S physical steps of the lid-driven cube at
@@ -11,7 +11,8 @@ so the convective CFL is 1 on every grid) on the given node counts (default
 multigrid divides), and of the 64^3 Taylor-Green vortex at Re = 1600
 (dt = 0.05, through its validation case, always with multigrid), and prints one
 markdown row per run and a JSON object as the last line. The first step (a
-BDF1 start from rest) is left out of the means.
+BDF1 start from rest) is left out of the means; a second mean starts at step 5,
+after the impulsive start.
 """
 import argparse
 import csv
@@ -33,14 +34,18 @@ def run(case, sets, out, ranks):
         rows = list(csv.DictReader(f))
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    iters = [int(r["pseudo_iterations"]) for r in rows][1:]
-    return sum(iters) / len(iters), summary["wall_s"] / max(1, summary["steps"]), summary["steps"]
+    iters = [int(r["pseudo_iterations"]) for r in rows]
+    return iters, summary["wall_s"] / max(1, summary["steps"])
+
+
+def mean(values):
+    return sum(values) / len(values) if values else float("nan")
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--ranks", type=int, default=1)
-    ap.add_argument("--steps", type=int, default=6)
+    ap.add_argument("--steps", type=int, default=10)
     ap.add_argument("--out", default="out/bench_pseudo_iterations")
     ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
     ap.add_argument("--grids", default="49,97,193", help="node counts per direction, comma-separated")
@@ -52,15 +57,21 @@ def main():
               "solver.div_tol=1e-4", "solver.max_pseudo_iterations=500", f"solver.multigrid_levels={levels}",
               "output.field_every=0", "output.checkpoint_every=0"]
     results = {}
-    print("| case | grid | dt | pseudo iterations per step | wall per step (s) |")
-    print("|---|---|---|---|---|")
+    print("| case | grid | dt | pseudo iterations per step (steps 2-S) | the same, steps 5-S | per step | "
+          "wall per step (s) |")
+    print("|---|---|---|---|---|---|---|")
     cavity = os.path.join(ROOT, "cases/cavity_re1000.toml")
     for n in (int(g) for g in a.grids.split(",")):
         dt = 1.0 / (n - 1)
-        it, wall, _ = run(cavity, common + [f"grid.nodes=[{n},{n},{n}]", f"time.dt={dt}", "solver.beta=10"],
+        iters, wall = run(cavity, common + [f"grid.nodes=[{n},{n},{n}]", f"time.dt={dt}", "solver.beta=10"],
                           os.path.join(a.out, f"cavity_{n}"), a.ranks)
-        results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
-        print(f"| cavity Re = 1000 | {n}^3 | {dt:.4g} | {it:.1f} | {wall:.2f} |", flush=True)
+        # After the impulsive start (steps 1-4) the lid's layer is thinner than a cell; from step 5 on the
+        # flow has developed enough for the count to stop depending on the grid (docs/performance.md).
+        it, developed = mean(iters[1:]), mean(iters[4:])
+        results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "developed_pseudo_iterations_per_step": developed,
+                                  "per_step": iters, "wall_s_per_step": wall}
+        print(f"| cavity Re = 1000 | {n}^3 | {dt:.4g} | {it:.1f} | {developed:.1f} | {' '.join(map(str, iters))} | "
+              f"{wall:.2f} |", flush=True)
     if not a.no_tgv:
         results["tgv_64"] = taylor_green(a)
     print(json.dumps({"ranks": a.ranks, "multigrid_levels": int(levels), "runs": results}))
@@ -78,7 +89,7 @@ def taylor_green(a):
     with open(tgv_json) as f:
         rows = {r["metric"]: r["value"] for r in json.load(f)["cases"] if r["case"] == "tgv_re1600"}
     it, wall = rows["pseudo_iterations_per_step"], rows["wall_s_per_step"]
-    print(f"| Taylor-Green Re = 1600 (multigrid) | 64^3 | 0.05 | {it:.1f} | {wall:.2f} |", flush=True)
+    print(f"| Taylor-Green Re = 1600 (multigrid) | 64^3 | 0.05 | {it:.1f} | | | {wall:.2f} |", flush=True)
     return {"pseudo_iterations_per_step": it, "wall_s_per_step": wall}
 
 
