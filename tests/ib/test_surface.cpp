@@ -29,8 +29,9 @@ std::filesystem::path scratch() {
   return dir;
 }
 
+// Text or binary content alike: the bytes of `s`, unchanged.
 void write_text(const std::filesystem::path& p, const std::string& s) {
-  std::ofstream(p) << s;
+  std::ofstream(p, std::ios::binary) << s;
 }
 
 // The InputError message of f(), or "" if it did not throw one.
@@ -227,18 +228,15 @@ TEST(SurfaceIo, EmptyTruncatedGarbageWrongCountAndNonFiniteFilesAreRefused) {
     std::ifstream in(good, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
-  auto write_bytes = [](const std::filesystem::path& p, const std::string& b) {
-    std::ofstream(p, std::ios::binary) << b;
-  };
   const auto truncated = scratch() / "truncated_binary.stl";
-  write_bytes(truncated, bytes.substr(0, bytes.size() - 17));
+  write_text(truncated, bytes.substr(0, bytes.size() - 17));
   EXPECT_NE(refused(truncated).find("does not match its triangle count"), std::string::npos);
 
   std::string wrong = bytes;
   const std::uint32_t more = std::uint32_t(m.triangles.size() + 1);
   std::memcpy(wrong.data() + 80, &more, 4);
   const auto wrong_count = scratch() / "wrong_count.stl";
-  write_bytes(wrong_count, wrong);
+  write_text(wrong_count, wrong);
   const std::string count_msg = refused(wrong_count);
   EXPECT_NE(count_msg.find(wrong_count.string()), std::string::npos) << count_msg;
   EXPECT_NE(count_msg.find("does not match its triangle count"), std::string::npos) << count_msg;
@@ -246,7 +244,7 @@ TEST(SurfaceIo, EmptyTruncatedGarbageWrongCountAndNonFiniteFilesAreRefused) {
   std::string garbage(4096, '\0');
   for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = char((i * 2654435761u) >> 13);
   for (const char* name : {"garbage.stl", "garbage.obj"}) {
-    write_bytes(scratch() / name, garbage);
+    write_text(scratch() / name, garbage);
     EXPECT_NE(refused(scratch() / name), "") << name;
   }
 
@@ -254,7 +252,7 @@ TEST(SurfaceIo, EmptyTruncatedGarbageWrongCountAndNonFiniteFilesAreRefused) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(nan_binary.data() + 84 + 50 * 3 + 12 + 4, &nan, 4);  // triangle 4, vertex 1, y
   const auto nan_stl = scratch() / "nan_binary.stl";
-  write_bytes(nan_stl, nan_binary);
+  write_text(nan_stl, nan_binary);
   EXPECT_NE(refused(nan_stl).find("triangle 4: non-finite vertex coordinate"), std::string::npos);
 
   for (const char* value : {"nan", "inf", "-Infinity", "1e999"}) {
