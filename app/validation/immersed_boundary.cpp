@@ -35,11 +35,11 @@ ValidationResult run_couette_ib(const ValidationContext& ctx) {
     torque_err.push_back(std::fabs(run.torque / run.torque_exact - 1.0));
     unconverged += run.run.report.converged ? 0 : 1;
     log += fmt::format(
-        "{0}x{0}x4 (h = {1:.4g}): L2 error {2:.4e}, max error {3:.4e}, torque {4:.5f} (exact {5:.5f}), {6} IB nodes "
-        "({7} with an all-fluid host cell), {8} pseudo iterations{9}, {10:.1f} s. ",
-        n, run.h, run.run.error.l2, run.run.error.max, run.torque, run.torque_exact, run.stats.ib_nodes,
-        run.stats.all_fluid, run.run.report.pseudo_iterations, run.run.report.converged ? "" : " (NOT converged)",
-        run.run.wall_seconds);
+        "{0}x{0}x4 (h = {1:.4g}): L2 error {2:.4e}, max error {3:.4e}, torque {4:.5f} (surface probes {5:.5f}, exact "
+        "{6:.5f}), {7} IB nodes ({8} with an all-fluid host cell), {9} pseudo iterations{10}, {11:.1f} s. ",
+        n, run.h, run.run.error.l2, run.run.error.max, run.torque, run.torque_surface, run.torque_exact,
+        run.stats.ib_nodes, run.stats.all_fluid, run.run.report.pseudo_iterations,
+        run.run.report.converged ? "" : " (NOT converged)", run.run.wall_seconds);
   }
   const std::string grid = fmt::format("Cartesian {0}x{0}, {1}x{1}, {2}x{2} (x4 periodic axial)", ns[0], ns[1], ns[2]);
   r.rows.push_back({"order", vf::fitted_order(h, l2), 2.0, 1.5, Sense::at_least, grid});
@@ -55,17 +55,22 @@ ValidationResult run_couette_ib(const ValidationContext& ctx) {
     if (run_plot_script("plot_convergence.py", {csv.string(), png.string(), "circular Couette flow, immersed cylinders"}))
       r.plots.push_back("convergence.png");
   }
-  r.notes = fmt::format(
-      "Circular Couette flow between two immersed cylinders on a Cartesian grid over [-{0}, {0}]^2: inner r1 = {1} "
-      "rotating with Omega = {2} (a closed faceted cylinder), outer r2 = {3} fixed (a thick tube whose outer wall lies "
-      "outside the domain, so every node beyond r2 is solid), Re = {4}, periodic axis with 4 nodes, both bodies "
-      "longer than the period. IB nodes: linear interpolation along the normal between the body velocity at the "
-      "closest surface point and a probe point whose host cell is interpolated trilinearly; pressure from dp/dn = "
-      "-a.n (centripetal acceleration of the rotating body). The run starts from the exact field and pseudo-iterates "
-      "to ||R_v/V|| < 1e-9; the error is taken over the fluid and IB nodes; order = least-squares slope of the L2 "
-      "velocity error. The torque on the inner cylinder (probe method, NUMERICS §2.11) is reported against the "
-      "exact -4 pi B / Re per unit length. ",
-      s.half_width, s.r1, s.omega, s.r2, s.re) + log;
+  r.notes =
+      fmt::format(
+          "Circular Couette flow between two immersed cylinders on a Cartesian grid over [-{0}, {0}]^2: inner r1 = {1} "
+          "rotating with Omega = {2} (a closed faceted cylinder), outer r2 = {3} fixed (a thick tube whose outer wall "
+          "lies "
+          "outside the domain, so every node beyond r2 is solid), Re = {4}, periodic axis with 4 nodes, both bodies "
+          "longer than the period. IB nodes: linear interpolation along the normal between the body velocity at the "
+          "closest surface point and a probe point whose host cell is interpolated trilinearly; pressure from dp/dn = "
+          "-a.n (centripetal acceleration of the rotating body). The run starts from the exact field and "
+          "pseudo-iterates "
+          "to ||R_v/V|| < 1e-9; the error is taken over the fluid and IB nodes; order = least-squares slope of the L2 "
+          "velocity error. The torque on the inner cylinder (the discrete momentum balance of its IB and solid nodes, "
+          "the torque hibmpm reports; the probe-method tractions of NUMERICS §2.11 beside it) is reported against the "
+          "exact -4 pi B / Re per unit length. ",
+          s.half_width, s.r1, s.omega, s.r2, s.re) +
+      log;
   return r;
 }
 
@@ -183,7 +188,9 @@ ValidationResult run_rotating_sphere(const ValidationContext& ctx) {
     unconverged += last.run.report.converged ? 0 : 1;
     h.push_back(last.h);
     err.push_back(std::fabs(last.torque / last.torque_exact - 1.0));
-    log += fmt::format("torque {:.5f} (exact {:.5f}) on ", last.torque, last.torque_exact) + sphere_log(last);
+    log += fmt::format("torque {:.5f} (surface probes {:.5f}, exact {:.5f}) on ", last.torque, last.torque_surface,
+                       last.torque_exact) +
+           sphere_log(last);
   }
   const std::string grid = sphere_grid(last);
   r.rows.push_back({"torque_rel_err", err.back(), 0.0, full ? 0.03 : 0.06, Sense::at_most, grid});
@@ -198,13 +205,18 @@ ValidationResult run_rotating_sphere(const ValidationContext& ctx) {
     if (run_plot_script("plot_convergence.py", {csv.string(), png.string(), "rotating sphere, Stokes torque"}))
       r.plots.push_back("convergence.png");
   }
-  r.notes = fmt::format(
-      "Sphere of radius a rotating steadily about z in fluid at rest, Re = Omega a^2 / nu = {}, no-slip walls at "
-      "+-{}d (a concentric spherical wall there would raise the torque by {:.1e}); uniform spacing within +-{}d of the "
-      "centre. Steady FAS multigrid iterations from rest to a residual drop of {:.0e}; torque from the probe-method "
-      "tractions (NUMERICS §2.11) against the Stokes value 8 pi mu Omega a^3. Quick: 12 and 16 points per diameter, "
-      "bound 6%. ",
-      s.re, s.half_width, 1.0 / (1.0 - std::pow(0.5 / (s.half_width), 3)) - 1.0, s.band_side, s.relative_drop) + log;
+  r.notes =
+      fmt::format(
+          "Sphere of radius a rotating steadily about z in fluid at rest, Re = Omega a^2 / nu = {}, no-slip walls at "
+          "+-{}d (a concentric spherical wall there would raise the torque by {:.1e}); uniform spacing within +-{}d of "
+          "the "
+          "centre. Steady FAS multigrid iterations from rest to a residual drop of {:.0e}; torque from the discrete "
+          "momentum "
+          "balance of the sphere's IB and solid nodes (the torque hibmpm reports; the probe tractions beside it) "
+          "against the Stokes value 8 pi mu Omega a^3. Quick: 12 and 16 points per diameter, "
+          "bound 6%. ",
+          s.re, s.half_width, 1.0 / (1.0 - std::pow(0.5 / (s.half_width), 3)) - 1.0, s.band_side, s.relative_drop) +
+      log;
   return r;
 }
 

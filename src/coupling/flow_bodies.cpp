@@ -214,7 +214,7 @@ void FlowBodies::restore(const std::vector<double>& data, const fs::path& file) 
 
 void FlowBodies::sample(const FluidSolver& solver) {
   if (!bodies_) return;
-  force_ = bodies_->momentum_forces(solver);
+  balance_ = bodies_->momentum_wrenches(solver);
   traction_.clear();
   for (int b = 0; b < count(); ++b) traction_.push_back(bodies_->traction(solver, b));
 }
@@ -223,7 +223,7 @@ std::vector<std::string> FlowBodies::columns() const {
   std::vector<std::string> c;
   for (const auto& n : names_)
     for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tx", "ty", "tz", "fx_surface",
-                          "fy_surface", "fz_surface"})
+                          "fy_surface", "fz_surface", "tx_surface", "ty_surface", "tz_surface"})
       c.push_back(fmt::format("{}.{}", n, q));
   if (coupling_) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
   return c;
@@ -236,9 +236,10 @@ void FlowBodies::append_values(std::vector<double>& row) const {
     const bool sampled = b < int(traction_.size());
     for (int d = 0; d < 3; ++d) row.push_back(m.center[d] * scale_.length);
     for (int d = 0; d < 3; ++d) row.push_back(m.velocity[d] * scale_.velocity);
-    for (int d = 0; d < 3; ++d) row.push_back(sampled ? force_[b][d] * force : 0.0);
-    for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].torque[d] * torque : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(sampled ? balance_[b].force[d] * force : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(sampled ? balance_[b].torque[d] * torque : 0.0);
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].force[d] * force : 0.0);
+    for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].torque[d] * torque : 0.0);
   }
   if (coupling_) row.insert(row.end(), {double(last_coupling_.iterations), last_coupling_.interface_change});
 }
@@ -289,10 +290,11 @@ Json FlowBodies::summary() const {
     j["triangles"] = (double)bodies_->surfaces()[b].triangles.size();
     if (b < int(traction_.size())) {
       const SurfaceTraction& tr = traction_[b];
-      const Vec3& f = force_[b];
-      j["force_N"] = Json::Array{f[0] * force, f[1] * force, f[2] * force};
+      const Wrench& w = balance_[b];
+      j["force_N"] = Json::Array{w.force[0] * force, w.force[1] * force, w.force[2] * force};
+      j["torque_Nm"] = Json::Array{w.torque[0] * torque, w.torque[1] * torque, w.torque[2] * torque};
       j["force_surface_N"] = Json::Array{tr.force[0] * force, tr.force[1] * force, tr.force[2] * force};
-      j["torque_Nm"] = Json::Array{tr.torque[0] * torque, tr.torque[1] * torque, tr.torque[2] * torque};
+      j["torque_surface_Nm"] = Json::Array{tr.torque[0] * torque, tr.torque[1] * torque, tr.torque[2] * torque};
     }
     list.push_back(j);
   }

@@ -57,7 +57,7 @@ class FlowBodies {
   std::vector<double> checkpoint() const;
   void restore(const std::vector<double>& data, const std::filesystem::path& file);
   /// Forces of every body from the solver's current state: the discrete momentum balance
-  /// (ImmersedBodies::momentum_forces) and the surface tractions. Collective.
+  /// (ImmersedBodies::momentum_wrenches) and the surface tractions. Collective.
   void sample(const FluidSolver& solver);
 
   /// series.csv columns and the values of the last sample (SI).
@@ -88,7 +88,7 @@ class FlowBodies {
   double wall_gap_ = 0;  // coupling.wall_gap in reference units
   std::string stop_reason_;
   std::vector<SurfaceTraction> traction_;
-  std::vector<Vec3> force_;  // momentum balance
+  std::vector<Wrench> balance_;  // momentum balance
   bool moving_ = false, flux_correction_ = false;
   bool root_ = false;
   double update_seconds_ = 0.0;

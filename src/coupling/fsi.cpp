@@ -93,11 +93,8 @@ void RigidBodyCoupling::place_bodies() {
 }
 
 std::vector<double> RigidBodyCoupling::fluid_wrenches(const FluidSolver& solver) {
-  const std::vector<Vec3> f = ib_.momentum_forces(solver);
-  for (std::size_t k = 0; k < bodies_.size(); ++k) {
-    wrench_[k].force = f.at(bodies_[k].ib_index);
-    wrench_[k].torque = ib_.traction(solver, bodies_[k].ib_index).torque;
-  }
+  const std::vector<Wrench> w = ib_.momentum_wrenches(solver);
+  for (std::size_t k = 0; k < bodies_.size(); ++k) wrench_[k] = w.at(bodies_[k].ib_index);
   return stacked(wrench_);
 }
 

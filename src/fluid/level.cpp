@@ -63,8 +63,8 @@ void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool 
   if (closed_) remove_mass_imbalance(*metrics_, flags, fluid_volume_, res);
 }
 
-void FluidLevel::flux_sums(const FluidParams& prm, FlowState& r) const {
-  compute_flux_sums(*metrics_, closure_, prm, q, r);
+std::array<double, 4> FluidLevel::face_flux(const FluidParams& prm, int l, std::ptrdiff_t o) const {
+  return compute_face_flux(*metrics_, closure_, prm, q, l, o);
 }
 
 bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryConditions& bcs,

@@ -58,8 +58,8 @@ class FluidLevel {
   /// the FAS forcing if any, and the closed-domain compatibility correction
   /// (residual.hpp) applied last. q must be exchanged, boundaries applied.
   void residual(const FluidParams& prm, const PseudoProblem& pb, bool use_stage_start, FlowState& r) const;
-  /// compute_flux_sums of the current state with this level's dissipation closure.
-  void flux_sums(const FluidParams& prm, FlowState& r) const;
+  /// compute_face_flux of the current state with this level's dissipation closure.
+  std::array<double, 4> face_flux(const FluidParams& prm, int l, std::ptrdiff_t o) const;
 
   /// Called with the stage-1 residual of every pseudo iteration; true stops
   /// the iteration before that iteration's update (convergence test).

@@ -1,6 +1,7 @@
 #include "fluid/residual.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -239,8 +240,8 @@ void zero_boundary_nodes(const Grid& g, FlowState& r) {
     }
 }
 
-void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
-               const double* fluid, const PhysicalTimeTerm* tt, FlowState& r) {
+FluxInputs flux_inputs(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm,
+                       const FlowState& q) {
   const Grid& g = q.p.grid();
   FluxInputs in{};
   for (int l = 0; l < 3; ++l) {
@@ -257,6 +258,13 @@ void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidP
   in.e4c = prm.eps4_continuity;
   in.e4m = prm.eps4_momentum;
   in.e2 = prm.eps2;
+  return in;
+}
+
+void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
+               const double* fluid, const PhysicalTimeTerm* tt, FlowState& r) {
+  const Grid& g = q.p.grid();
+  const FluxInputs in = flux_inputs(m, closure, prm, q);
   zero_boundary_nodes(g, r);
   const double* vol = m.volume.data();
   if (m.rectilinear)
@@ -265,11 +273,30 @@ void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidP
     fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), tt, r);
 }
 
+template <int L>
+void one_face_flux(const FluxInputs& in, bool rectilinear, std::ptrdiff_t o, double* const f[4],
+                   double* const closure[5]) {
+  if (rectilinear)
+    face_fluxes<L, true>(in, o, 1, f, closure);
+  else
+    face_fluxes<L, false>(in, o, 1, f, closure);
+}
+
 }  // namespace
 
-void compute_flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
-                       FlowState& r) {
-  flux_sums(m, closure, prm, q, nullptr, nullptr, r);
+std::array<double, 4> compute_face_flux(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm,
+                                        const FlowState& q, int l, std::ptrdiff_t o) {
+  const FluxInputs in = flux_inputs(m, closure, prm, q);
+  double f[4], scratch[5];
+  double* const fp[4] = {&f[0], &f[1], &f[2], &f[3]};
+  double* const cp[5] = {&scratch[0], &scratch[1], &scratch[2], &scratch[3], &scratch[4]};
+  if (l == 0)
+    one_face_flux<0>(in, m.rectilinear, o, fp, cp);
+  else if (l == 1)
+    one_face_flux<1>(in, m.rectilinear, o, fp, cp);
+  else
+    one_face_flux<2>(in, m.rectilinear, o, fp, cp);
+  return {f[0], f[1], f[2], f[3]};
 }
 
 // NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f

@@ -2,6 +2,7 @@
 // Spatial residual of the artificial-compressibility system (paper Eq. 1,
 // NUMERICS §1.3-1.5), pre-multiplied by Gamma^{-1} = diag(beta,1,1,1):
 //   V dW/dtau = -R(W),   R = sum_l (F^l - F^l_v + d^l)_{+1/2} - (...)_{-1/2} - V f.
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -38,12 +39,14 @@ void compute_residual(const Metrics& metrics, const NodeFlags& flags, const Diss
                       const FluidParams& params, const FlowState& q, FlowState& r,
                       const PhysicalTimeTerm* time_term = nullptr);
 
-/// The face-flux sums of R(Q) alone (convective + pressure - viscous + dissipation) at every
-/// owned node whatever its kind: no mask, no body force. Summed over a set of nodes the fluxes
-/// through faces inside the set cancel, leaving the net flux out of the set: the discrete
-/// momentum balance behind a body's force (NUMERICS §2.11). Same preconditions as above.
-void compute_flux_sums(const Metrics& metrics, const DissipationClosure& closure, const FluidParams& params,
-                       const FlowState& q, FlowState& r);
+/// The flux (convective + pressure - viscous + dissipation) of the four equations through the
+/// face between the node at offset o and its neighbour o + e_l: the term R at o adds and R at
+/// o + e_l subtracts, whatever the kinds of the two nodes. Summed with these signs over the faces
+/// of a set of nodes, the faces inside the set cancel, leaving the net flux out of the set: the
+/// discrete momentum balance behind a body's force and torque (NUMERICS §2.11). Q must have
+/// valid ghost values (exchanged, boundary conditions applied).
+std::array<double, 4> compute_face_flux(const Metrics& metrics, const DissipationClosure& closure,
+                                        const FluidParams& params, const FlowState& q, int l, std::ptrdiff_t o);
 
 /// Compatibility correction of a closed domain (no face fixes the pressure):
 /// the continuity residuals sum to beta times the net mass flux through the

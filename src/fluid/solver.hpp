@@ -82,9 +82,10 @@ class FluidSolver {
   /// Spatial residual R(Q) of the current state (benchmark entry point;
   /// exchanges ghosts and applies the BCs first).
   void compute_residual(FlowState& r);
-  /// Face-flux sums of the current state at every node, IB and solid included
-  /// (compute_flux_sums); the state must be exchanged, as it is after step() or solve_steady().
-  void flux_sums(FlowState& r) const { fine_.flux_sums(params_, r); }
+  /// Flux through the face between the node at offset o and o + e_l of the current state, IB and
+  /// solid nodes included (compute_face_flux); the state must be exchanged, as it is after
+  /// step() or solve_steady().
+  std::array<double, 4> face_flux(int l, std::ptrdiff_t o) const { return fine_.face_flux(params_, l, o); }
 
   /// Restart support: the history flags, and restoring all three levels.
   FluidHistory history() const { return {dt_prev_, have_nm1_}; }

@@ -153,51 +153,66 @@ void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNo
   });
 }
 
-// Momentum the set's moving boundary sweeps up: the member set follows the body through the fixed
-// grid, so its contents gain rho u (V_b . S) per face on top of the face fluxes (Reynolds
-// transport; S outward from the set, V_b the body's velocity at the face, u the face average).
-// Without it the balance is the force on a set at rest: a sphere translating at Re 20, d/h 8,
-// felt 27 % less drag than the same sphere in a stream (tests/ib/test_moving_body_force.cpp).
-Vec3 ImmersedBodies::swept_momentum(const FluidSolver& solver, int body) const {
+// The balance set of a body is its IB and solid nodes. The fluid's force on it is minus the
+// net momentum flux out through the set's faces (the faces inside the set cancel), and its torque
+// the same with every face flux taken at the face's centre: a node sum r_p x (net flux of p) would
+// put each face's flux at a node half a cell off, an error of order h |F| per face that the
+// faces of a rotating body do not cancel.
+// The viscous flux of the scheme is the Laplacian form mu (S . grad) u (NUMERICS §1.4), the
+// stress mu (grad u + grad u^T) without its second part, which sums to zero over a closed surface
+// in a divergence-free flow but whose moment does not: it is mu times the integral of u x n over
+// the surface (divergence theorem; for a rigid rotation it cancels the Laplacian form's moment
+// exactly, as the true stress vanishes). Without it the torque on the inner cylinder of circular
+// Couette flow came out 35 % low (tests/ib/test_couette_ib.cpp).
+// The set follows the body through the fixed grid, so its contents also gain rho u (V_b . S) per
+// face to the fluid (Reynolds transport; S outward, V_b the body's velocity at the face, u the
+// face average): without it a sphere translating at Re 20, d/h 8, felt 27 % less drag than the
+// same sphere in a stream (tests/ib/test_moving_body_force.cpp).
+std::vector<Wrench> ImmersedBodies::momentum_wrenches(const FluidSolver& solver) const {
   const Metrics& m = solver.metrics();
   const NodeFlags& flags = solver.flags();
   const FlowState& q = solver.state();
   const BodyField& velocity = recon_->kinematics().velocity;
-  Vec3 sum = Vec3::Zero();
-  for (const Int3& p : members_[body]) {
-    const std::ptrdiff_t o = grid_.offset(p[0], p[1], p[2]);
-    for (int l = 0; l < 3; ++l)
-      for (int side : {-1, 1}) {
-        Int3 nb = p;
-        nb[l] += side;
-        const NodeKind kind = flags(nb[0], nb[1], nb[2]);
-        if (kind == NodeKind::ib || kind == NodeKind::solid || kind == NodeKind::exterior) continue;
-        const std::ptrdiff_t on = grid_.offset(nb[0], nb[1], nb[2]), face = side > 0 ? o : on;
-        const Vec3 s(side * m.face_area[l][0].data()[face], side * m.face_area[l][1].data()[face],
-                     side * m.face_area[l][2].data()[face]);
-        const Vec3 u(0.5 * (q[1].data()[o] + q[1].data()[on]), 0.5 * (q[2].data()[o] + q[2].data()[on]),
-                     0.5 * (q[3].data()[o] + q[3].data()[on]));
-        sum += u * velocity(body, 0.5 * (grid_.x(p[0], p[1], p[2]) + grid_.x(nb[0], nb[1], nb[2]))).dot(s);
-      }
-  }
-  return sum;
-}
-
-std::vector<Vec3> ImmersedBodies::momentum_forces(const FluidSolver& solver) const {
-  if (!flux_) flux_ = std::make_unique<FlowState>(grid_, "ib_flux_");
-  solver.flux_sums(*flux_);
-  std::vector<double> sum(3 * surfaces_.size(), 0.0);
-  // Net flux out of the set = -(flux into it) = minus the force on its contents.
+  const double inv_re = 1.0 / solver.params().reynolds;
+  std::vector<double> sum(6 * surfaces_.size(), 0.0);
   for (std::size_t b = 0; b < surfaces_.size(); ++b) {
-    for (const Int3& p : members_[b])
-      for (int d = 0; d < 3; ++d) sum[3 * b + d] -= (*flux_)[1 + d](p[0], p[1], p[2]);
-    const Vec3 swept = swept_momentum(solver, int(b));
-    for (int d = 0; d < 3; ++d) sum[3 * b + d] += swept[d];
+    const Vec3 c = motions_[b].center;
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    for (const Int3& p : members_[b]) {
+      const std::ptrdiff_t o = grid_.offset(p[0], p[1], p[2]);
+      const Vec3 xp = grid_.x(p[0], p[1], p[2]);
+      for (int l = 0; l < 3; ++l)
+        for (int side : {-1, 1}) {
+          Int3 nb = p;
+          nb[l] += side;
+          const std::ptrdiff_t on = grid_.offset(nb[0], nb[1], nb[2]), lower = side > 0 ? o : on;
+          const Vec3 r = 0.5 * (xp + grid_.x(nb[0], nb[1], nb[2])) - c;
+          const std::array<double, 4> f = solver.face_flux(l, lower);
+          const Vec3 s(side * m.face_area[l][0].data()[lower], side * m.face_area[l][1].data()[lower],
+                       side * m.face_area[l][2].data()[lower]);
+          const Vec3 u(0.5 * (q[1].data()[o] + q[1].data()[on]), 0.5 * (q[2].data()[o] + q[2].data()[on]),
+                       0.5 * (q[3].data()[o] + q[3].data()[on]));
+          Vec3 in = -side * Vec3(f[1], f[2], f[3]);  // momentum into the set through this face
+          const NodeKind kind = flags(nb[0], nb[1], nb[2]);
+          if (kind != NodeKind::ib && kind != NodeKind::solid && kind != NodeKind::exterior)
+            in += u * velocity(int(b), r + c).dot(s);
+          torque += inv_re * u.cross(s);
+          force += in;
+          torque += r.cross(in);
+        }
+    }
+    for (int d = 0; d < 3; ++d) {
+      sum[6 * b + d] = force[d];
+      sum[6 * b + 3 + d] = torque[d];
+    }
   }
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), int(sum.size()), MPI_DOUBLE, MPI_SUM, grid_.comm());
-  std::vector<Vec3> f(surfaces_.size());
-  for (std::size_t b = 0; b < f.size(); ++b) f[b] = Vec3(sum[3 * b], sum[3 * b + 1], sum[3 * b + 2]);
-  return f;
+  std::vector<Wrench> w(surfaces_.size());
+  for (std::size_t b = 0; b < w.size(); ++b) {
+    w[b].force = Vec3(sum[6 * b], sum[6 * b + 1], sum[6 * b + 2]);
+    w[b].torque = Vec3(sum[6 * b + 3], sum[6 * b + 4], sum[6 * b + 5]);
+  }
+  return w;
 }
 
 SurfaceTraction ImmersedBodies::traction(const FluidSolver& solver, int body) const {

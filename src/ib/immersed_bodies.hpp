@@ -12,6 +12,7 @@
 #include "fluid/solver.hpp"
 #include "ib/classification.hpp"
 #include "ib/reconstruction.hpp"
+#include "util/wrench.hpp"
 
 namespace hibmpm {
 
@@ -93,18 +94,17 @@ class ImmersedBodies {
   const BodyUpdateStats& stats() const { return stats_; }
   /// Surface tractions on body b from the solver's current state (torque about its centre).
   SurfaceTraction traction(const FluidSolver& solver, int body) const;
-  /// Force of the fluid on every body from the discrete momentum balance (NUMERICS §2.11): the
-  /// net momentum flux (convective, pressure, viscous, dissipative) from the fluid nodes into
-  /// the body's IB and solid nodes, plus the momentum that set sweeps up as it moves with the
-  /// body (swept_momentum). It is what the discrete fluid equations exchange with the body and
-  /// the IB layer, whose values the reconstruction sets (docs/immersed-boundary.md: why the
-  /// layer's own momentum is left out). Collective.
-  std::vector<Vec3> momentum_forces(const FluidSolver& solver) const;
+  /// Force and torque (about the body's centre) of the fluid on every body from the discrete
+  /// momentum balance (NUMERICS §2.11): the net momentum flux (convective, pressure, viscous,
+  /// dissipative) from the fluid nodes into the body's IB and solid nodes, each face's flux at
+  /// the face's centre, plus the momentum that set sweeps up as it moves with the body. It is
+  /// what the discrete fluid equations exchange with the body and the IB layer, whose values the
+  /// reconstruction sets (docs/immersed-boundary.md: why the layer's own momentum is left out).
+  /// Costs six face fluxes per IB and solid node. Collective.
+  std::vector<Wrench> momentum_wrenches(const FluidSolver& solver) const;
 
  private:
   void assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes);
-  /// Sum over the faces between body b's set and the fluid of u_face (V_b . S_face), owned part.
-  Vec3 swept_momentum(const FluidSolver& solver, int body) const;
 
   const Grid& grid_;
   std::vector<SurfaceMesh> at_rest_, surfaces_;
@@ -118,7 +118,6 @@ class ImmersedBodies {
   double time_ = 0.0;
   // Owned-node offsets of the IB and solid nodes of every body (the balance set).
   std::vector<std::vector<Int3>> members_;
-  mutable std::unique_ptr<FlowState> flux_;
 };
 
 }  // namespace hibmpm

@@ -109,7 +109,8 @@ CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s) {
   const SurfaceTraction tr =
       surface_traction(g, fl, q, wall, 0, ib.reconstruction().kinematics(), s.re, Vec3::Zero());
   const double B = s.omega * s.r1 * s.r1 * s.r2 * s.r2 / (s.r2 * s.r2 - s.r1 * s.r1);
-  out.torque = tr.torque[2] / P;
+  out.torque = ib.momentum_wrenches(*c.solver)[0].torque[2] / P;
+  out.torque_surface = tr.torque[2] / P;
   out.torque_exact = -4.0 * std::numbers::pi * B / s.re;
   out.run.wall_seconds = seconds_since(t0);
   return out;
@@ -250,14 +251,16 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   const FlowState& q = c.solver->state();
   out.traction = ib.traction(*c.solver, 0);
   out.cd = out.traction.force[0] / (std::numbers::pi / 8.0);
-  out.cd_ib_balance = ib.momentum_forces(*c.solver)[0][0] / (std::numbers::pi / 8.0);
+  const Wrench balance = ib.momentum_wrenches(*c.solver)[0];
+  out.cd_ib_balance = balance.force[0] / (std::numbers::pi / 8.0);
   out.cd_near_probe =
       surface_traction(g, c.solver->flags(), q, bodies[0], 0, ib.reconstruction().kinematics(), re_solver,
                        Vec3::Zero(), 0.75)
           .force[0] /
       (std::numbers::pi / 8.0);
   out.cd_pressure = pressure_force_x(bodies[0], out.traction) / (std::numbers::pi / 8.0);
-  out.torque = out.traction.torque[2];
+  out.torque = balance.torque[2];
+  out.torque_surface = out.traction.torque[2];
   out.torque_exact = -8.0 * std::numbers::pi / re_solver * (1.0 / a) * a * a * a;  // -8 pi mu Omega a^3
   if (!s.rotating) {
     const auto in = x_plane_fluxes(g, q, 0, re_solver), outlet = x_plane_fluxes(g, q, out.nodes[0] - 1, re_solver);
@@ -355,7 +358,7 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
     const SurfaceTraction tr = ib.traction(*c.solver, 0);
     out.t.push_back(c.solver->time());
     out.cd.push_back(-tr.force[0] / q_ref);
-    out.cd_balance.push_back(-ib.momentum_forces(*c.solver)[0][0] / q_ref);
+    out.cd_balance.push_back(-ib.momentum_wrenches(*c.solver)[0].force[0] / q_ref);
     out.cd_pressure.push_back(-pressure_force_x(ib.surfaces()[0], tr) / q_ref);
     if (progress) progress(n, steps);
   }

@@ -38,7 +38,9 @@ struct CouetteIbRun {
   double h = 0.0;
   ReconstructionStats stats;
   long long fluid_nodes = 0;
-  double torque = 0.0, torque_exact = 0.0;  // z torque on the inner cylinder per unit length
+  /// z torque on the inner cylinder per unit length: the momentum balance of its IB and solid
+  /// nodes (ImmersedBodies::momentum_wrenches), and the probe tractions on its side wall
+  double torque = 0.0, torque_surface = 0.0, torque_exact = 0.0;
   double wall_setup = 0.0;                  // classification + stencils (s)
 };
 CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s);
@@ -83,9 +85,10 @@ struct SphereFlowRun {
   /// of the surface integral that does not depend on the probes.
   double cd_momentum = 0.0;
   double cd_control_box = 0.0;  // the momentum balance of a box of grid planes within 0.2 d of the sphere
-  double cd_ib_balance = 0.0;   // ImmersedBodies::momentum_forces: the flux into the IB and solid nodes
+  double cd_ib_balance = 0.0;   // ImmersedBodies::momentum_wrenches: the flux into the IB and solid nodes
   double volume_flux_imbalance = 0.0;  // outflow / inflow volume flux - 1 (the IB's net source)
-  double torque = 0.0, torque_exact = 0.0;  // z torque (rotating)
+  /// z torque (rotating): momentum balance (ImmersedBodies::momentum_wrenches), probe tractions
+  double torque = 0.0, torque_surface = 0.0, torque_exact = 0.0;
   double recirculation_length = -1.0;       // L/d on the wake axis (stream; -1: no reversed flow)
   std::vector<double> axis_x, axis_u;       // u on the wake axis y = z = 0 (stream)
   double wall_setup = 0.0;

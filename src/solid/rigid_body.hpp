@@ -19,6 +19,7 @@
 
 #include "solid/material_points.hpp"
 #include "solid/surface.hpp"
+#include "util/wrench.hpp"
 
 namespace hibmpm {
 
@@ -38,10 +39,6 @@ MassProperties solid_mass_properties(const SurfaceMesh& surface, double density)
 MassProperties shell_mass_properties(const SurfaceMesh& surface, double areal_density);
 
 /// Resultant force and torque (about `about`) of per-node forces.
-struct Wrench {
-  Vec3 force = Vec3::Zero();
-  Vec3 torque = Vec3::Zero();
-};
 Wrench resultant(const std::vector<Vec3>& x, const std::vector<Vec3>& f, const Vec3& about);
 
 enum class RigidBodyMotion { free, fixed, prescribed };

@@ -183,7 +183,7 @@ TEST(ImmersedBodies, MomentumBalanceForceEqualsTheDrivingForceInAPeriodicBox) {
     if (c.solver->flags()(i, j, k) == NodeKind::fluid) fluid_volume += c.metrics->volume(i, j, k);
   });
   MPI_Allreduce(MPI_IN_PLACE, &fluid_volume, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
-  const Vec3 f = ib.momentum_forces(*c.solver)[0];
+  const Vec3 f = ib.momentum_wrenches(*c.solver)[0].force;
   const double expect = p.body_force[0] * fluid_volume;
   EXPECT_NEAR(f[0] / expect, 1.0, 1e-6) << "surface probes: " << ib.traction(*c.solver, 0).force[0] / expect;
   EXPECT_NEAR(f[1] / expect, 0.0, 1e-6);

@@ -1,7 +1,7 @@
-// The balance force on a moving body (ImmersedBodies::momentum_forces): Galilean invariance.
+// The balance force on a moving body (ImmersedBodies::momentum_wrenches): Galilean invariance.
 // The steady flow past a fixed sphere, shifted by -U, is the flow around the same sphere
 // translating at -U through fluid at rest; the discrete solution keeps its drag only if the
-// balance counts the momentum the body's moving node set sweeps up (swept_momentum).
+// balance counts the momentum the body's moving node set sweeps up.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,7 +50,7 @@ TEST(MomentumForces, ATranslatingSphereFeelsTheDragOfTheSameSphereInAStream) {
   vf::set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 1.0, 0.0, 0.0}; });
   ASSERT_TRUE(c.solver->solve_steady(2000, 1e-7).converged);
   const double q = std::numbers::pi / 8.0;  // rho U^2 pi d^2 / 8
-  const double cd_fixed = fixed.momentum_forces(*c.solver)[0][0] / q;
+  const double cd_fixed = fixed.momentum_wrenches(*c.solver)[0].force[0] / q;
 
   // The same flow in the frame of the fluid far away: stream 1 - W, the sphere at -W.
   FlowState& s = c.solver->state();
@@ -75,7 +75,7 @@ TEST(MomentumForces, ATranslatingSphereFeelsTheDragOfTheSameSphereInAStream) {
     moving.update(*c.solver, n * dt);
     c.solver->step(dt);
     if (n <= settle) continue;
-    const double cd = moving.momentum_forces(*c.solver)[0][0] / q;
+    const double cd = moving.momentum_wrenches(*c.solver)[0].force[0] / q;
     mean += cd / (steps - settle);
     lo = std::min(lo, cd);
     hi = std::max(hi, cd);
