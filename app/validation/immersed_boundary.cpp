@@ -207,15 +207,16 @@ ValidationResult run_rotating_sphere(const ValidationContext& ctx) {
   }
   r.notes =
       fmt::format(
-          "Sphere of radius a rotating steadily about z in fluid at rest, Re = Omega a^2 / nu = {}, no-slip walls at "
-          "+-{}d (a concentric spherical wall there would raise the torque by {:.1e}); uniform spacing within +-{}d of "
-          "the "
-          "centre. Steady FAS multigrid iterations from rest to a residual drop of {:.0e}; torque from the discrete "
-          "momentum "
-          "balance of the sphere's IB and solid nodes (the torque hibmpm reports; the probe tractions beside it) "
-          "against the Stokes value 8 pi mu Omega a^3. Quick: 12 and 16 points per diameter, "
-          "bound 6%. ",
-          s.re, s.half_width, 1.0 / (1.0 - std::pow(0.5 / (s.half_width), 3)) - 1.0, s.band_side, s.relative_drop) +
+          "Sphere of radius a rotating steadily about z in fluid at rest, Re = Omega a^2 / nu = {}, open faces "
+          "(p = 0, zero normal velocity gradient) at +-{}d, where the swirl has decayed to {:.1e} Omega a (a "
+          "concentric "
+          "no-slip wall there would raise the torque by {:.1e}); uniform spacing within +-{}d of the centre. Steady "
+          "FAS multigrid iterations from rest with beta = (nu / 2h)^2 to a residual drop of {:.0e} and a continuity "
+          "residual below {:.0e}; torque from the discrete momentum balance of the sphere's IB and solid nodes (the "
+          "torque hibmpm reports; the probe tractions beside it) against the Stokes value 8 pi mu Omega a^3. Quick: "
+          "12 and 16 points per diameter, bound 6%. ",
+          s.re, s.half_width, std::pow(0.5 / s.half_width, 2), 1.0 / (1.0 - std::pow(0.5 / s.half_width, 3)) - 1.0,
+          s.band_side, s.relative_drop, s.tol_divergence) +
       log;
   return r;
 }

@@ -222,7 +222,15 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   p.tol_divergence = s.tol_divergence;
   p.multigrid_levels = s.multigrid_levels;
   p.ib_volume_flux_correction = s.volume_flux_correction;
-  BoundaryConditions b = BoundaryConditions::all(recipe.layout.periodic, s.rotating ? BoundaryKind::no_slip : BoundaryKind::slip);
+  // Stokes flow: beta = (nu / 2h)^2 lets a pressure wave cross a cell in about the pseudo time a
+  // viscous step allows; with beta = 1 the continuity residual next to the IB still stood at 0.3
+  // after 1000 cycles at d/h 14 while the momentum residual had dropped by 3e-6.
+  if (s.rotating) p.beta = std::pow(0.5 / (re_solver * h), 2);
+  if (s.beta > 0.0) p.beta = s.beta;
+  // Rotation: open faces (p = 0, zero normal velocity gradient). With no-slip walls and linearly
+  // extrapolated wall pressure, the stretched box's corners blew up from beta = 4 on.
+  BoundaryConditions b =
+      BoundaryConditions::all(recipe.layout.periodic, s.rotating ? BoundaryKind::outflow : BoundaryKind::slip);
   if (!s.rotating) {
     b[Face::i_lo].kind = BoundaryKind::inflow_uniform;
     b[Face::i_lo].velocity = Vec3(1, 0, 0);
@@ -246,7 +254,6 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   out.stats = ib.stats().reconstruction;
   out.wall_setup = seconds_since(t0);
   out.run.report = c.solver->solve_steady(s.max_cycles, s.relative_drop);
-
   const Grid& g = *c.grid;
   const FlowState& q = c.solver->state();
   out.traction = ib.traction(*c.solver, 0);

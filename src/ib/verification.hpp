@@ -50,9 +50,10 @@ CouetteIbRun couette_ib_run(MPI_Comm comm, const CouetteIbSetup& s);
 /// growing about linearly outside it. Lengths in diameters.
 ///  - stream (rotating = false): uniform inflow U = 1 along x at x = -upstream, outflow
 ///    (zero gradient, p = 0) at x = downstream, slip sides at +-half_width; Re = U d / nu.
-///  - rotating: the sphere turns about z with Omega a = 1 in fluid at rest inside no-slip walls
-///    at +-half_width in every direction; Re = Omega a^2 / nu; exact Stokes torque 8 pi mu Omega a^3
-///    (a concentric spherical wall at R would raise it by 1 / (1 - (a/R)^3): 1e-3 at R = 10 a).
+///  - rotating: the sphere turns about z with Omega a = 1 in fluid at rest inside open faces
+///    (outflow: p = 0, zero normal velocity gradient) at +-half_width in every direction;
+///    Re = Omega a^2 / nu; exact Stokes torque 8 pi mu Omega a^3 (the swirl decays as (a/r)^2:
+///    u = 0.01 Omega a at 5 d; a concentric no-slip wall there would raise the torque by 1e-3).
 struct SphereFlowSetup {
   bool rotating = false;
   double re = 100.0;
@@ -64,6 +65,7 @@ struct SphereFlowSetup {
   double growth = 0.15;
   int multigrid_levels = 4;
   int max_cycles = 4000;
+  double beta = 0.0;             // artificial compressibility; <= 0: lid_cavity_params (stream), (nu / 2h)^2 (rotating)
   double relative_drop = 1e-6;   // of the momentum residual
   double tol_divergence = 1e-6;  // ||div v||_inf
   double edge_over_h = 0.7;      // mean triangle edge of the icosphere over h
