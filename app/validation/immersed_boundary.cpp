@@ -135,16 +135,50 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
   r.rows.push_back({"recirculation_length", fine.recirculation_length, kWake, std::nullopt, Sense::at_most, grid});
   r.rows.push_back({"unconverged_grids", double(unconverged), 0.0, 0.0, Sense::at_most, grid});
   if (mpi_rank(ctx.comm) == 0) {
-    const auto csv = ctx.dir / "wake_axis.csv";
-    std::ofstream f(csv);
+    const auto axis_csv = ctx.dir / "wake_axis.csv";
+    std::ofstream f(axis_csv);
     f << "x/d";
-    for (const auto& run : runs) f << fmt::format(",u/U (d/h = {:.1f})", 1.0 / run.h);
+    std::vector<std::string> axis_args{axis_csv.string(), (ctx.dir / "wake_axis.png").string(), "x/d"};
+    for (const auto& run : runs) {
+      axis_args.push_back(fmt::format("u/U (d/h = {:.1f})", 1.0 / run.h));
+      f << "," << axis_args.back();
+    }
     f << "\n";
     for (std::size_t m = 0; m < fine.axis_x.size(); ++m) {
       if (fine.axis_x[m] < 0.5 || fine.axis_x[m] > 4.0) continue;
       f << fmt::format("{:.8g}", fine.axis_x[m]);
       for (const auto& run : runs) f << fmt::format(",{:.8g}", vf::interpolate_cubic(run.axis_x, run.axis_u, fine.axis_x[m]));
       f << "\n";
+    }
+    f.close();
+    if (run_plot_script("plot_series.py", axis_args)) r.plots.push_back("wake_axis.png");
+    const auto plane_csv = ctx.dir / "wake_plane.csv";
+    std::ofstream w(plane_csv);
+    w << "x/d,y/d,u/U,v/U\n";
+    for (std::size_t j = 0; j < fine.plane_y.size(); ++j)
+      for (std::size_t i = 0; i < fine.plane_x.size(); ++i) {
+        const std::size_t o = j * fine.plane_x.size() + i;
+        w << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g}\n", fine.plane_x[i], fine.plane_y[j], fine.plane_u[o],
+                         fine.plane_v[o]);
+      }
+    w.close();
+    if (run_plot_script(
+            "plot_streamlines.py",
+            {plane_csv.string(), (ctx.dir / "wake_streamlines.png").string(),
+             fmt::format("sphere at Re = 100, mid-plane z = 0 (red: u = 0), L/d = {1:.3f} (Johnson & Patel {2})\n{0}",
+                         sphere_grid(fine), fine.recirculation_length, kWake)}))
+      r.plots.push_back("wake_streamlines.png");
+    if (runs.size() > 1) {
+      const auto cd_csv = ctx.dir / "cd_convergence.csv";
+      std::ofstream c(cd_csv);
+      c << "h/d,Cd (momentum balance),Cd (control box),Cd (surface probes),Johnson & Patel\n";
+      for (const auto& run : runs)
+        c << fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{}\n", run.h, run.cd_ib_balance, run.cd_control_box, run.cd, kCd);
+      c.close();
+      if (run_plot_script("plot_series.py",
+                          {cd_csv.string(), (ctx.dir / "cd_convergence.png").string(), "h/d", "Cd (momentum balance)",
+                           "Cd (control box)", "Cd (surface probes)", "Johnson & Patel"}))
+        r.plots.push_back("cd_convergence.png");
     }
   }
   r.notes =

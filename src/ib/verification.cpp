@@ -285,6 +285,14 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
     out.cd_control_box = control_box_force_x(g, q, lo, hi, re_solver) / (std::numbers::pi / 8.0);
     // Wake axis: the middle j and k lines hold y = z = 0 (symmetric map, odd node counts).
     grid_line(g, 0, {0, out.nodes[1] / 2, out.nodes[2] / 2}, q.u, out.axis_x, out.axis_u);
+    std::vector<double> row;
+    grid_line(g, 1, {0, 0, out.nodes[2] / 2}, q.v, out.plane_y, row);
+    for (int j = 0; j < out.nodes[1]; ++j) {
+      grid_line(g, 0, {0, j, out.nodes[2] / 2}, q.u, out.plane_x, row);
+      out.plane_u.insert(out.plane_u.end(), row.begin(), row.end());
+      grid_line(g, 0, {0, j, out.nodes[2] / 2}, q.v, out.plane_x, row);
+      out.plane_v.insert(out.plane_v.end(), row.begin(), row.end());
+    }
     bool reversed = false;
     for (std::size_t m = 1; m < out.axis_x.size(); ++m) {
       if (out.axis_x[m - 1] <= a) continue;  // on or inside the sphere

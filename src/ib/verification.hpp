@@ -93,6 +93,9 @@ struct SphereFlowRun {
   double torque = 0.0, torque_surface = 0.0, torque_exact = 0.0;
   double recirculation_length = -1.0;       // L/d on the wake axis (stream; -1: no reversed flow)
   std::vector<double> axis_x, axis_u;       // u on the wake axis y = z = 0 (stream)
+  /// The mid-plane z = 0 (stream): node coordinates along x and y, u and v at node (i, j) at
+  /// index j * plane_x.size() + i (the wake streamlines).
+  std::vector<double> plane_x, plane_y, plane_u, plane_v;
   double wall_setup = 0.0;
 };
 SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s);
