@@ -222,7 +222,7 @@ void FlowBodies::sample(const FluidSolver& solver) {
 std::vector<std::string> FlowBodies::columns() const {
   std::vector<std::string> c;
   for (const auto& n : names_)
-    for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "tx", "ty", "tz", "fx_surface",
+    for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "tx", "ty", "tz", "fx_surface",
                           "fy_surface", "fz_surface", "tx_surface", "ty_surface", "tz_surface"})
       c.push_back(fmt::format("{}.{}", n, q));
   if (coupling_) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
@@ -236,6 +236,7 @@ void FlowBodies::append_values(std::vector<double>& row) const {
     const bool sampled = b < int(traction_.size());
     for (int d = 0; d < 3; ++d) row.push_back(m.center[d] * scale_.length);
     for (int d = 0; d < 3; ++d) row.push_back(m.velocity[d] * scale_.velocity);
+    for (int d = 0; d < 3; ++d) row.push_back(m.angular_velocity[d] * scale_.velocity / scale_.length);
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? balance_[b].force[d] * force : 0.0);
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? balance_[b].torque[d] * torque : 0.0);
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].force[d] * force : 0.0);
