@@ -495,6 +495,37 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   EXPECT_TRUE(fs::exists(gap / "checkpoint.bin"));
 }
 
+// A free, neutrally buoyant sphere in simple shear at Re = 0.1 spins up to half the shear rate
+// (Stokes flow) and stays in place: the coupling's torque is the discrete momentum balance's
+// (docs/immersed-boundary.md, "Torque"). Coarse: d/h 6, to t = 1.5 s (the flow has then
+// diffused across the gap). Measured: mean Omega_z over the last 0.5 s -0.494 rad/s, every step
+// within 2.5 % of -0.5; the shipped 32^3 case gives -0.4957 over t = 2..3 s.
+TEST(Cli, FreeSphereInShearSpinsAtHalfTheShearRate) {
+  const fs::path dir = scratch() / "sphere_in_shear";
+  fs::remove_all(dir);
+  const Result r = run("run " + shipped("sphere_in_shear.toml").string() + " --quiet --out " + dir.string() +
+                       " --set grid.nodes=[24,25,24] --set body[0].triangles=500 --set time.end=1.5"
+                       " --set solver.beta=56 --set output.field_every=30");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path series = dir / "series.csv";
+  const auto t = csv_column(series, "time"), wz = csv_column(series, "sphere.wz");
+  const auto x = csv_column(series, "sphere.x"), y = csv_column(series, "sphere.y");
+  ASSERT_EQ(wz.size(), 30u);
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t n = 0; n < wz.size(); ++n) {
+    EXPECT_NEAR(x[n], 0.02, 1e-9) << n;
+    EXPECT_NEAR(y[n], 0.02, 1e-9) << n;
+    if (t[n] < 1.0 - 1e-9) continue;
+    EXPECT_NEAR(wz[n] / -0.5, 1.0, 0.04) << "t = " << t[n];
+    sum += wz[n];
+    ++count;
+  }
+  EXPECT_NEAR(sum / count / -0.5, 1.0, 0.025);
+  for (const char* col : {"sphere.wx", "sphere.wy"})
+    for (double w : csv_column(series, col)) EXPECT_LT(std::fabs(w), 1e-9) << col;
+}
+
 // Sub-cycling off: a time step beyond the solid's stable step is refused before anything is
 // written (exit 2, naming both keys and the stable step); one that the body outgrows as it
 // speeds up ends the run with exit 3 at that step.
