@@ -125,6 +125,18 @@ TEST(Cli, CheckPrintsTheResolvedCase) {
   EXPECT_NE(r.output.find("[boundary.zmax]\nkind = \"moving_wall\""), std::string::npos) << r.output;
 }
 
+// Every shipped case passes `check` (its keys, values, meshes and bodies).
+TEST(Cli, EveryShippedCasePassesCheck) {
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(shipped(""))) {
+    if (e.path().extension() != ".toml") continue;
+    const Result r = run("check " + e.path().string());
+    EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.output;
+    ++checked;
+  }
+  EXPECT_GE(checked, 13);
+}
+
 TEST(Cli, MisspelledKeyExits2NamingKeyAndLine) {
   // lid_cavity.toml with a misspelled key added right after fluid.viscosity.
   std::ifstream in(shipped("lid_cavity.toml"));
