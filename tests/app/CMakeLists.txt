@@ -5,10 +5,15 @@ target_link_libraries(test_cli PRIVATE hibmpm GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE HIBMPM_EXE="$<TARGET_FILE:hibmpm_cli>"
   HIBMPM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(test_cli hibmpm_cli)
-add_test(NAME test_cli COMMAND test_cli)
-set_tests_properties(test_cli PROPERTIES
-  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
-  LABELS "unit")
+# The longer physics runs are a test of their own labelled slow, so that the sanitizer build
+# (which runs the unit label) skips them.
+set(HIBMPM_CLI_SLOW "Cli.FreeSphereInShearSpinsAtHalfTheShearRate")
+add_test(NAME test_cli COMMAND test_cli --gtest_filter=-${HIBMPM_CLI_SLOW})
+add_test(NAME test_cli_slow COMMAND test_cli --gtest_filter=${HIBMPM_CLI_SLOW})
+set_tests_properties(test_cli test_cli_slow PROPERTIES
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;HIBMPM_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp")
+set_tests_properties(test_cli PROPERTIES LABELS "unit")
+set_tests_properties(test_cli_slow PROPERTIES LABELS "slow")
 
 # The quick validation cases, asserting their bounds (exit 1 if a row fails).
 # translating_sphere is not in the list: its quick run blows up (docs/validation.md).
