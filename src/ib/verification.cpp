@@ -327,7 +327,9 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
   const int steps = static_cast<int>(std::ceil(s.travel / (s.body_cfl * h) - 1e-9));
   const double dt = s.travel / steps;
   FluidParams p = lid_cavity_params(s.re);
-  p.beta = s.beta > 0.0 ? s.beta : std::pow(1.5 / dt, 2);
+  // At (1.5 U / dt)^2 (576 on d/h 8) the quick run blew up after 6 d of travel; at 16 times that
+  // it completes the 10 d (docs/validation.md, translating_sphere).
+  p.beta = s.beta > 0.0 ? s.beta : std::pow(6.0 / dt, 2);
   // The momentum dissipation scales with sqrt(beta) |S|: at this beta it would be some ten times
   // the viscous term at the grid scale (docs/fsi.md). The cell Reynolds number is 2.5 at d/h 8.
   p.eps4_momentum = 0.0;

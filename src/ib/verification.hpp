@@ -114,7 +114,7 @@ struct TranslatingSphereSetup {
   double growth = 0.15;  // as SphereFlowSetup
   int multigrid_levels = 3;
   int max_cycles = 200;  // per physical step
-  double beta = 0.0;  // artificial compressibility; <= 0: (1.5 U / dt)^2, fast pseudo convergence at small dt
+  double beta = 0.0;     // artificial compressibility; <= 0: (6 U / dt)^2, fast pseudo convergence at small dt
   double tol_residual_rel = 1e-3;  // per physical step (also tol_divergence below)
   double tol_divergence = 1e-4;
   double tol_update = 1e-5;
