@@ -226,7 +226,6 @@ SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s) {
   // viscous step allows; with beta = 1 the continuity residual next to the IB still stood at 0.3
   // after 1000 cycles at d/h 14 while the momentum residual had dropped by 3e-6.
   if (s.rotating) p.beta = std::pow(0.5 / (re_solver * h), 2);
-  if (s.beta > 0.0) p.beta = s.beta;
   // Rotation: open faces (p = 0, zero normal velocity gradient). With no-slip walls and linearly
   // extrapolated wall pressure, the stretched box's corners blew up from beta = 4 on.
   BoundaryConditions b =

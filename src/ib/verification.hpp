@@ -65,7 +65,6 @@ struct SphereFlowSetup {
   double growth = 0.15;
   int multigrid_levels = 4;
   int max_cycles = 4000;
-  double beta = 0.0;             // artificial compressibility; <= 0: lid_cavity_params (stream), (nu / 2h)^2 (rotating)
   double relative_drop = 1e-6;   // of the momentum residual
   double tol_divergence = 1e-6;  // ||div v||_inf
   double edge_over_h = 0.7;      // mean triangle edge of the icosphere over h
