@@ -90,6 +90,7 @@ ImmersedBodies::ImmersedBodies(const Grid& grid, std::vector<SurfaceMesh> at_res
     throw std::invalid_argument("ImmersedBodies: one prescribed motion per body");
   surfaces_.resize(at_rest_.size());
   motions_.resize(at_rest_.size());
+  vertex_motion_.resize(at_rest_.size());
   driven_.assign(at_rest_.size(), false);
 }
 
@@ -100,6 +101,21 @@ void ImmersedBodies::drive(int body, const SurfaceMesh& surface, const RigidMoti
   driven_[body] = true;
   surfaces_[body] = surface;
   motions_[body] = motion;
+  vertex_motion_[body] = {};
+}
+
+void ImmersedBodies::drive(int body, const SurfaceMesh& surface, const VertexMotion& motion) {
+  const std::size_t nv = at_rest_.at(body).vertices.size();
+  if (motion.velocity.size() != nv || motion.acceleration.size() != nv)
+    throw std::invalid_argument("ImmersedBodies::drive: one velocity and acceleration per vertex");
+  RigidMotion mean;
+  for (std::size_t v = 0; v < nv; ++v) {
+    mean.center += surface.vertices.at(v) / double(nv);
+    mean.velocity += motion.velocity[v] / double(nv);
+    mean.acceleration += motion.acceleration[v] / double(nv);
+  }
+  drive(body, surface, mean);
+  vertex_motion_[body] = motion;
 }
 
 void ImmersedBodies::update_again(FluidSolver& solver, double t) {
@@ -122,7 +138,7 @@ void ImmersedBodies::update(FluidSolver& solver, double t) {
   solver.flags_changed();
   assign_nodes(solver.flags(), cls.ib_nodes);
   recon_ = std::make_shared<IbReconstruction>(grid_, solver.flags(), surfaces_, cls.ib_nodes, opt_.reconstruction);
-  recon_->set_kinematics(rigid_fields(motions_));
+  recon_->set_kinematics(body_fields(surfaces_, motions_, vertex_motion_));
   solver.set_immersed_boundary([recon = recon_](FlowState& q) { recon->apply(q); });
   stats_.classification = cls.stats;
   stats_.reconstruction = recon_->stats();

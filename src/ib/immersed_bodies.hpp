@@ -87,10 +87,15 @@ class ImmersedBodies {
   /// Hands body b's placement to the caller (the FSI coupling integrates its motion): from now
   /// on update() installs `surface` and `motion` for it instead of its prescribed motion.
   void drive(int body, const SurfaceMesh& surface, const RigidMotion& motion);
+  /// The same for a deforming body (the membrane solver moves its vertices): `motion` holds the
+  /// velocity and acceleration of every vertex of `surface`, which keeps its connectivity.
+  void drive(int body, const SurfaceMesh& surface, const VertexMotion& motion);
+  bool deforming(int body) const { return !vertex_motion_.at(body).velocity.empty(); }
   int count() const { return static_cast<int>(at_rest_.size()); }
   double time() const { return time_; }
   const std::vector<SurfaceMesh>& surfaces() const { return surfaces_; }
   const std::vector<RigidMotion>& motions() const { return motions_; }
+  const VertexMotion& vertex_motion(int body) const { return vertex_motion_.at(body); }
   const PrescribedMotion& prescribed(int body) const { return prescribed_.at(body); }
   const IbReconstruction& reconstruction() const { return *recon_; }
   const BodyUpdateStats& stats() const { return stats_; }
@@ -111,7 +116,8 @@ class ImmersedBodies {
   const Grid& grid_;
   std::vector<SurfaceMesh> at_rest_, surfaces_;
   std::vector<PrescribedMotion> prescribed_;
-  std::vector<RigidMotion> motions_;
+  std::vector<RigidMotion> motions_;         // deforming bodies: centroid and mean velocity of the vertices
+  std::vector<VertexMotion> vertex_motion_;  // empty for rigid bodies
   std::vector<bool> driven_;
   ImmersedBodiesOptions opt_;
   IbClassifier classifier_;

@@ -2,6 +2,8 @@
 
 #include <mpi.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +17,82 @@ BodyKinematics rigid_fields(const std::vector<RigidMotion>& motion) {
   BodyKinematics k;
   k.velocity = [motion](int b, const Vec3& x) { return motion.at(b).velocity_at(x); };
   k.acceleration = [motion](int b, const Vec3& x) { return motion.at(b).acceleration_at(x); };
+  return k;
+}
+
+namespace {
+
+// v = a + G (x - c): the least-squares affine fit to values given at the points x_v.
+struct AffineField {
+  Vec3 c = Vec3::Zero(), a = Vec3::Zero();
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  AffineField(const std::vector<Vec3>& x, const std::vector<Vec3>& v) {
+    if (v.empty()) return;
+    for (std::size_t q = 0; q < x.size(); ++q) c += x[q], a += v[q];
+    c /= double(x.size());
+    a /= double(x.size());
+    Eigen::Matrix3d xx = Eigen::Matrix3d::Zero(), vx = Eigen::Matrix3d::Zero();
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      xx += (x[q] - c) * (x[q] - c).transpose();
+      vx += (v[q] - a) * (x[q] - c).transpose();
+    }
+    // G xx = vx; a flat surface leaves the normal gradient undetermined: the pseudo-inverse
+    // (minimum-norm) solution
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(xx);
+    const double cut = 1e-12 * eig.eigenvalues().cwiseAbs().maxCoeff();
+    Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+    for (int d = 0; d < 3; ++d)
+      if (eig.eigenvalues()[d] > cut) inv[d] = 1.0 / eig.eigenvalues()[d];
+    G = vx * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  }
+  Vec3 operator()(const Vec3& x) const { return a + G * (x - c); }
+};
+
+}  // namespace
+
+BodyKinematics body_fields(const std::vector<SurfaceMesh>& surfaces, const std::vector<RigidMotion>& motion,
+                           const std::vector<VertexMotion>& vertex) {
+  if (surfaces.size() != motion.size() || surfaces.size() != vertex.size())
+    throw std::invalid_argument("body_fields: one surface, rigid motion and vertex motion per body");
+  struct Body {
+    bool deforming = false;
+    RigidMotion rigid;
+    std::vector<Tri> triangles;
+    VertexMotion at_vertex;
+    AffineField velocity, acceleration;
+  };
+  auto bodies = std::make_shared<std::vector<Body>>();
+  for (std::size_t b = 0; b < surfaces.size(); ++b) {
+    const bool deforming = !vertex[b].velocity.empty();
+    if (deforming && (vertex[b].velocity.size() != surfaces[b].vertices.size() ||
+                      vertex[b].acceleration.size() != surfaces[b].vertices.size()))
+      throw std::invalid_argument("body_fields: one velocity and acceleration per vertex");
+    const std::vector<Vec3> none;
+    bodies->push_back({deforming, motion[b], deforming ? surfaces[b].triangles : std::vector<Tri>{}, vertex[b],
+                       AffineField(surfaces[b].vertices, deforming ? vertex[b].velocity : none),
+                       AffineField(surfaces[b].vertices, deforming ? vertex[b].acceleration : none)});
+  }
+  auto combine = [](const Body& body, const std::vector<Vec3>& values, int triangle, const std::array<double, 3>& w) {
+    const Tri& t = body.triangles.at(triangle);
+    return Vec3(w[0] * values[t[0]] + w[1] * values[t[1]] + w[2] * values[t[2]]);
+  };
+  BodyKinematics k;
+  k.velocity = [bodies](int b, const Vec3& x) {
+    const Body& body = bodies->at(b);
+    return body.deforming ? body.velocity(x) : body.rigid.velocity_at(x);
+  };
+  k.acceleration = [bodies](int b, const Vec3& x) {
+    const Body& body = bodies->at(b);
+    return body.deforming ? body.acceleration(x) : body.rigid.acceleration_at(x);
+  };
+  k.surface_velocity = [bodies, combine](int b, int triangle, const std::array<double, 3>& w, const Vec3& x) {
+    const Body& body = bodies->at(b);
+    return body.deforming ? combine(body, body.at_vertex.velocity, triangle, w) : body.rigid.velocity_at(x);
+  };
+  k.surface_acceleration = [bodies, combine](int b, int triangle, const std::array<double, 3>& w, const Vec3& x) {
+    const Body& body = bodies->at(b);
+    return body.deforming ? combine(body, body.at_vertex.acceleration, triangle, w) : body.rigid.acceleration_at(x);
+  };
   return k;
 }
 
@@ -143,6 +221,8 @@ IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, con
     const std::uint8_t region = flags.region(t.node);
     t.body = ib.body;
     t.x_g = ib.point;
+    t.triangle = ib.triangle;
+    t.weights = ib.weights;
     const Vec3 xb = g.x(ib.ijk[0], ib.ijk[1], ib.ijk[2]);
     // the shortest edge: a probe of length <= 2 h_b stays within two index steps (ghost layers)
     const double hb = node_spacing(g, ib.ijk, true);
@@ -234,7 +314,7 @@ void IbReconstruction::apply(FlowState& q) const {
   if (!kin_.velocity) throw std::logic_error("IbReconstruction::apply: no body kinematics set");
   for (std::size_t n = 0; n < targets_.size(); ++n) {
     const Target& t = targets_[n];
-    const Vec3 ug = kin_.velocity(t.body, t.x_g);
+    const Vec3 ug = kin_.wall_velocity(t.body, t.triangle, t.weights, t.x_g);
     if (!t.stencil.valid) {
       buffer_[n] = {q.p.data()[t.node], ug[0], ug[1], ug[2]};
       continue;
@@ -259,7 +339,7 @@ void IbReconstruction::apply(FlowState& q) const {
     }
     // NUMERICS §2.7: dp/dn = -a . n  =>  p_b = p_c + (a . n) (s_c - d_b)
     double pb = pc;
-    if (kin_.acceleration) pb += kin_.acceleration(t.body, t.x_g).dot(t.normal) * (t.s_c - t.d_b);
+    pb += kin_.wall_acceleration(t.body, t.triangle, t.weights, t.x_g).dot(t.normal) * (t.s_c - t.d_b);
     buffer_[n] = {pb, ub[0], ub[1], ub[2]};
   }
   for (std::size_t n = 0; n < targets_.size(); ++n)
@@ -379,14 +459,33 @@ SurfaceTraction surface_traction(const Grid& g, const NodeFlags& flags, const Fl
   std::vector<double> buf(4 * M, 0.0);
   long long located[2] = {0, 0};
   const double inv_re = 1.0 / reynolds;
+  const std::array<double, 3> centroid{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+  // The viscous stress of the body's own field, (grad v + grad v^T) n: zero for rigid motion,
+  // the strain rate of the affine extension for a deforming body (central differences are exact
+  // for it), so that w = v - v_body carries only what the wall does not.
+  Eigen::Matrix3d grad = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < 3; ++j)
+    grad.col(j) =
+        (kin.velocity(body_index, center + d * Vec3::Unit(j)) - kin.velocity(body_index, center - d * Vec3::Unit(j))) /
+        (2.0 * d);
+  const Eigen::Matrix3d body_strain = grad + grad.transpose();
   for (std::size_t e = 0; e < sides * M; ++e) {
     if (glob[e].i != mine[e].i || glob[e].d != mine[e].d || mine[e].d == std::numeric_limits<double>::max()) continue;
     const std::size_t m = e % M;
     const int side = static_cast<int>(e / M);
     const std::uint8_t region = side == 0 ? 0 : static_cast<std::uint8_t>(1 + body_index);
-    const CellStencil s1 = locate_in_cells(g, near_node[e], x1[e], 2);
+    // A cell at distance d from an inclined or curved surface may still hold a node of the
+    // other side (its corners lie up to sqrt(3) h from the probe): step out until it does not.
+    double de = d;
+    Vec3 xe = x1[e];
+    CellStencil s1 = locate_in_cells(g, near_node[e], xe, 2);
+    for (int k = 1; k <= 4 && !(s1.valid && kinds_ok(flags, s1, false, region)); ++k) {
+      de = d * (1.0 + 0.2 * k);
+      xe = xm[m] + de * nm[e];
+      s1 = locate_in_cells(g, near_node[e], xe, 2);
+    }
     if (!s1.valid || !kinds_ok(flags, s1, false, region)) continue;
-    const Vec3 x2 = xm[m] + 2.0 * d * nm[e];
+    const Vec3 x2 = xm[m] + 2.0 * de * nm[e];
     const CellStencil s2 = locate_in_cells(g, near_node[e], x2, 2);
     const bool two = s2.valid && kinds_ok(flags, s2, false, region);
     double p1, p2;
@@ -395,16 +494,18 @@ SurfaceTraction surface_traction(const Grid& g, const NodeFlags& flags, const Fl
     // Relative to the body's own velocity field at the probe points (rigid motion has no
     // strain rate): w = v - v_body vanishes on the wall and div w = 0 gives dw_n/dn = 0, so the
     // viscous traction is Re^-1 dw_t/dn exactly. (v1 - u_G) of NUMERICS §2.11 would miss the
-    // -omega x n term of a rotating body.
-    Vec3 dvdn = (v1 - kin.velocity(body_index, x1[e])) / d;
+    // -omega x n term of a rotating body. A deforming body's field off the surface is an
+    // extension, shifted here to the wall's own velocity at the centroid.
+    const Vec3 shift = kin.wall_velocity(body_index, int(m), centroid, xm[m]) - kin.velocity(body_index, xm[m]);
+    auto relative = [&](const Vec3& v, const Vec3& x) { return Vec3(v - kin.velocity(body_index, x) - shift); };
+    Vec3 dvdn = relative(v1, xe) / de;
     if (two) {
       sample_state(q, s2, p2, v2);
-      dvdn = (4.0 * (v1 - kin.velocity(body_index, x1[e])) - (v2 - kin.velocity(body_index, x2))) / (2.0 * d);
+      dvdn = (4.0 * relative(v1, xe) - relative(v2, x2)) / (2.0 * de);
     }
     const Vec3 dvt = dvdn - dvdn.dot(nm[e]) * nm[e];
-    double pw = p1;
-    if (kin.acceleration) pw += kin.acceleration(body_index, xm[m]).dot(nm[e]) * d;
-    const Vec3 t = -pw * nm[e] + inv_re * dvt;
+    const double pw = p1 + kin.wall_acceleration(body_index, int(m), centroid, xm[m]).dot(nm[e]) * de;
+    const Vec3 t = -pw * nm[e] + inv_re * (dvt + body_strain * nm[e]);
     buf[4 * m] += side == 0 ? pw : -pw;  // the pressure jump p_out - p_in on a two-sided body
     for (int c = 0; c < 3; ++c) buf[4 * m + 1 + c] += t[c];
     ++located[side];

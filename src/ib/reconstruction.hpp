@@ -38,14 +38,39 @@ struct RigidMotion {
   }
 };
 
-/// Velocity (or acceleration) of body `body` at the surface point x. Any field works (the tests
-/// use general linear fields); rigid_fields() builds them from RigidMotion.
+/// Velocity (or acceleration) of body `body` at the point x on or near its surface. Any field
+/// works (the tests use general linear fields); rigid_fields() builds them from RigidMotion.
 using BodyField = std::function<Vec3(int body, const Vec3& x)>;
+/// The same at the surface point x of `triangle` with barycentric weights w there: a deforming
+/// surface carries its velocity at the vertices (NUMERICS §2.6, u_G = sum w_q v_q).
+using SurfaceField = std::function<Vec3(int body, int triangle, const std::array<double, 3>& w, const Vec3& x)>;
 struct BodyKinematics {
-  BodyField velocity;
+  BodyField velocity;      // rigid: exact everywhere; deforming: an extension off the surface
   BodyField acceleration;  // empty: zero acceleration (fixed or uniformly moving body), dp/dn = 0
+  SurfaceField surface_velocity;      // empty: `velocity` at the point
+  SurfaceField surface_acceleration;  // empty: `acceleration` at the point
+  /// Velocity of the wall at x, the point of `triangle` with weights w.
+  Vec3 wall_velocity(int body, int triangle, const std::array<double, 3>& w, const Vec3& x) const {
+    return surface_velocity ? surface_velocity(body, triangle, w, x) : velocity(body, x);
+  }
+  Vec3 wall_acceleration(int body, int triangle, const std::array<double, 3>& w, const Vec3& x) const {
+    if (surface_acceleration) return surface_acceleration(body, triangle, w, x);
+    return acceleration ? acceleration(body, x) : Vec3::Zero();
+  }
 };
 BodyKinematics rigid_fields(const std::vector<RigidMotion>& motion);
+
+/// Motion of a deforming surface: the velocity and acceleration of every vertex.
+struct VertexMotion {
+  std::vector<Vec3> velocity, acceleration;
+};
+/// Kinematics of bodies of which some deform: body b is rigid (motion[b]) where
+/// vertex[b].velocity is empty and deforming otherwise. On a deforming surface the fields are the
+/// barycentric combination of the vertex values; off it (solid nodes, probe points, faces of the
+/// momentum balance) the least-squares affine fit v = a + G (x - x_c) to the vertex values,
+/// exact for rigid and for any linear motion of the surface.
+BodyKinematics body_fields(const std::vector<SurfaceMesh>& surfaces, const std::vector<RigidMotion>& motion,
+                           const std::vector<VertexMotion>& vertex);
 
 struct ReconstructionOptions {
   /// First probe distance beyond the IB node, d_i = probe_start * h_b (h_b: shortest grid edge
@@ -108,6 +133,8 @@ class IbReconstruction {
     std::ptrdiff_t node;  // local offset of the IB node
     int body;
     Vec3 x_g, normal;     // surface point and unit direction x_G -> node (NUMERICS §2.5)
+    int triangle = -1;    // the triangle of x_G and its barycentric weights there
+    std::array<double, 3> weights{};
     double d_b, s_c;      // distances of the node and of the probe from x_G
     CellStencil stencil;
     double s_2 = 0.0;     // quadratic profile: the second probe (invalid stencil: linear)
@@ -143,9 +170,11 @@ struct SurfaceTraction {
 };
 
 /// NUMERICS §2.11 probe method: from each centroid x_m step along n_m to x_m + d n_m and
-/// x_m + 2 d n_m (d = probe * local grid spacing), interpolate p and v there trilinearly from
+/// x_m + 2 d n_m (d = probe * local grid spacing, lengthened in steps of 0.2 d up to 1.8 d
+/// where the first probe's cell holds a node of the other side), interpolate p and v there trilinearly from
 /// fluid/IB nodes, p_m = p_1 + (a . n) d (two-point extrapolation in p is not used: dp/dn is
-/// known), dv_t/dn from the second-order one-sided difference [4 (v1 - u) - (v2 - u)] / (2 d).
+/// known), dv_t/dn from the second-order one-sided difference [4 (v1 - u) - (v2 - u)] / (2 d),
+/// u the body's velocity field, plus the body field's own strain rate (deforming bodies).
 /// Triangles are handled by the rank owning the node nearest to the first probe; results are
 /// summed over the ranks (every rank returns the same numbers). In a two-sided classification
 /// (flags with enclosed regions) every triangle is probed on both sides, each side with the

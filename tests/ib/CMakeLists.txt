@@ -12,3 +12,6 @@ hibmpm_add_test(test_ib_immersed_bodies SOURCES test_immersed_bodies.cpp RANKS 1
 # Galilean invariance of the balance force: a sphere translating through fluid at rest keeps the
 # drag of the same sphere in a stream (1 and 2 ranks, ~2 min each).
 hibmpm_add_test(test_ib_moving_body_force SOURCES test_moving_body_force.cpp RANKS 1 2 LABELS ib slow)
+# Deforming bodies: a material surface carried by simple shear leaves the flow exact and feels
+# the shear stress (vertex velocities into the reconstruction and the tractions; 1 and 2 ranks).
+hibmpm_add_test(test_ib_deforming_body SOURCES test_deforming_body.cpp RANKS 1 2 LABELS ib)
