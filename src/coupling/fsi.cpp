@@ -22,28 +22,97 @@ double AitkenRelaxation::factor(const std::vector<double>& r) {
   return omega_;
 }
 
-struct RigidBodyCoupling::SavedLevels {
+struct PartitionedStep::SavedLevels {
   explicit SavedLevels(const Grid& g) : n(g, "fsi_n_"), nm1(g, "fsi_nm1_"), guess(g, "fsi_guess_") {}
   FlowState n, nm1, guess;
 };
+
+PartitionedStep::PartitionedStep(const CouplingOptions& opt) : opt_(opt), aitken_(opt.initial_relaxation, opt.aitken) {
+  if (!(opt_.tolerance > 0.0) || opt_.max_iterations < 1)
+    throw std::invalid_argument("PartitionedStep: tolerance > 0 and max_iterations >= 1 needed");
+}
+
+PartitionedStep::~PartitionedStep() = default;
+
+namespace {
+double norm(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += v * v;
+  return std::sqrt(s);
+}
+}  // namespace
+
+CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, double dt, const std::vector<double>& w_n,
+                                    const std::vector<double>& w_nm1, const Structure& s) {
+  CouplingReport rep;
+  const double t1 = solver.time() + dt;
+  std::vector<double> w = w_n;
+  if (opt_.scheme == CouplingScheme::explicit_staggered) {
+    s.trial(w, dt);
+    ib.update(solver, t1);
+    rep.fluid = solver.step(dt);
+    rep.iterations = 1;
+    s.load(solver);
+    return rep;
+  }
+  if (opt_.predictor && w_nm1.size() == w_n.size())
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * w_n[i] - w_nm1[i];
+  // Level n and n-1 of the fluid, to restart every sub-iteration from (the last iterate is
+  // kept as the initial guess of the next: it is closer than the extrapolation from n).
+  if (!saved_) saved_ = std::make_unique<SavedLevels>(solver.grid());
+  FlowState &qn = saved_->n, &qnm1 = saved_->nm1, &guess = saved_->guess;
+  qn.copy_from(solver.level_n());
+  qnm1.copy_from(solver.level_nm1());
+  const FluidHistory history = solver.history();
+  const double t0 = solver.time();
+  const int steps0 = solver.step_count();
+  const bool extrapolate = solver.params().extrapolate_guess;
+  aitken_.restart();
+  for (int k = 0; k < opt_.max_iterations; ++k) {
+    s.trial(w, dt);
+    if (k == 0) {
+      ib.update(solver, t1);
+    } else {
+      guess.copy_from(solver.state());
+      solver.restore(guess, qn, qnm1, history, t0, steps0);
+      solver.params().extrapolate_guess = false;
+      ib.update_again(solver, t1);
+    }
+    try {
+      rep.fluid = solver.step(dt);
+    } catch (...) {
+      solver.params().extrapolate_guess = extrapolate;
+      throw;
+    }
+    solver.params().extrapolate_guess = extrapolate;
+    rep.iterations = k + 1;
+    const std::vector<double> w_new = s.load(solver);
+    std::vector<double> r(w.size());
+    for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
+    const double scale = std::max(norm(w_new), s.scale);
+    rep.interface_change = scale > 0.0 ? norm(r) / scale : 0.0;
+    rep.history.push_back(rep.interface_change);
+    if (rep.interface_change <= opt_.tolerance) break;
+    if (k + 1 == opt_.max_iterations) {
+      rep.converged = false;
+      break;
+    }
+    const double omega = aitken_.factor(r);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] += omega * r[i];
+  }
+  return rep;
+}
 
 RigidBodyCoupling::~RigidBodyCoupling() = default;
 
 RigidBodyCoupling::RigidBodyCoupling(ImmersedBodies& ib, std::vector<FreeRigidBody> bodies, const Vec3& gravity,
                                      const CouplingOptions& opt)
-    : ib_(ib),
-      bodies_(std::move(bodies)),
-      wrench_(bodies_.size()),
-      gravity_(gravity),
-      opt_(opt),
-      aitken_(opt.initial_relaxation, opt.aitken) {
+    : ib_(ib), bodies_(std::move(bodies)), wrench_(bodies_.size()), gravity_(gravity), step_(opt) {
   for (FreeRigidBody& b : bodies_) {
     if (b.ib_index < 0 || b.ib_index >= ib_.count())
       throw std::invalid_argument("RigidBodyCoupling: body index outside the immersed bodies");
     b.body.set_gravity((1.0 - b.fluid_mass / b.body.mass()) * gravity_);
   }
-  if (!(opt_.tolerance > 0.0) || opt_.max_iterations < 1)
-    throw std::invalid_argument("RigidBodyCoupling: tolerance > 0 and max_iterations >= 1 needed");
 }
 
 std::vector<double> RigidBodyCoupling::stacked(const std::vector<Wrench>& w) const {
@@ -104,94 +173,29 @@ double RigidBodyCoupling::weight_scale() const {
   return s;
 }
 
-namespace {
-double norm(const std::vector<double>& x) {
-  double s = 0.0;
-  for (double v : x) s += v * v;
-  return std::sqrt(s);
-}
-}  // namespace
-
 CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
   const std::vector<double> level_n = save();
   try {
-    return coupled_step(solver, dt);
+    const std::vector<double> w_n = stacked(wrench_);
+    PartitionedStep::Structure s;
+    s.trial = [&](const std::vector<double>& w, double h) {
+      trial_ = advance(w, h);
+      place(trial_, h);
+    };
+    s.load = [&](const FluidSolver& f) { return fluid_wrenches(f); };
+    s.scale = weight_scale();
+    const CouplingReport rep = step_.run(solver, ib_, dt, w_n, previous_, s);
+    // The bodies take the placement the last fluid solve saw; the wrench it returned (within the
+    // tolerance of that placement's) starts the next step.
+    for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = trial_[k];
+    previous_ = w_n;
+    return rep;
   } catch (const StepInterrupted&) {
     // The fluid went back to level n itself; the bodies and the wrenches (changed by every
     // sub-iteration) go back too, so the checkpoint written now is that of the last step.
     restore(level_n);
     throw;
   }
-}
-
-CouplingReport RigidBodyCoupling::coupled_step(FluidSolver& solver, double dt) {
-  CouplingReport rep;
-  const double t1 = solver.time() + dt;
-  const std::vector<double> w_n = stacked(wrench_);
-  std::vector<double> w = w_n;
-  if (opt_.scheme == CouplingScheme::explicit_staggered) {
-    const std::vector<RigidBody> moved = advance(w, dt);
-    place(moved, dt);
-    ib_.update(solver, t1);
-    rep.fluid = solver.step(dt);
-    rep.iterations = 1;
-    fluid_wrenches(solver);
-    for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = moved[k];
-    previous_ = w_n;
-    return rep;
-  }
-  if (opt_.predictor && !previous_.empty())
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * w_n[i] - previous_[i];
-  // Level n and n-1 of the fluid, to restart every sub-iteration from (the last iterate is
-  // kept as the initial guess of the next: it is closer than the extrapolation from n).
-  if (!saved_) saved_ = std::make_unique<SavedLevels>(solver.grid());
-  FlowState &qn = saved_->n, &qnm1 = saved_->nm1, &guess = saved_->guess;
-  qn.copy_from(solver.level_n());
-  qnm1.copy_from(solver.level_nm1());
-  const FluidHistory history = solver.history();
-  const double t0 = solver.time();
-  const int steps0 = solver.step_count();
-  const bool extrapolate = solver.params().extrapolate_guess;
-  aitken_.restart();
-  std::vector<RigidBody> moved;
-  for (int k = 0; k < opt_.max_iterations; ++k) {
-    moved = advance(w, dt);
-    place(moved, dt);
-    if (k == 0) {
-      ib_.update(solver, t1);
-    } else {
-      guess.copy_from(solver.state());
-      solver.restore(guess, qn, qnm1, history, t0, steps0);
-      solver.params().extrapolate_guess = false;
-      ib_.update_again(solver, t1);
-    }
-    try {
-      rep.fluid = solver.step(dt);
-    } catch (...) {
-      solver.params().extrapolate_guess = extrapolate;
-      throw;
-    }
-    solver.params().extrapolate_guess = extrapolate;
-    rep.iterations = k + 1;
-    const std::vector<double> w_new = fluid_wrenches(solver);
-    std::vector<double> r(w.size());
-    for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
-    const double scale = std::max(norm(w_new), weight_scale());
-    rep.interface_change = scale > 0.0 ? norm(r) / scale : 0.0;
-    rep.history.push_back(rep.interface_change);
-    if (rep.interface_change <= opt_.tolerance) break;
-    if (k + 1 == opt_.max_iterations) {
-      rep.converged = false;
-      break;
-    }
-    const double omega = aitken_.factor(r);
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] += omega * r[i];
-  }
-  // The bodies take the placement the last fluid solve saw; the wrench it returned (within the
-  // tolerance of that placement's) starts the next step.
-  for (std::size_t k = 0; k < bodies_.size(); ++k) bodies_[k].body = moved[k];
-  previous_ = w_n;
-  return rep;
 }
 
 // Per body: t, centre (3), velocity (3), angular momentum (3), orientation (w, x, y, z); then

@@ -15,6 +15,7 @@
 // Now: rigid bodies (6-DOF, solid/rigid_body.hpp) driven by the force of the discrete momentum
 // balance and the torque of the surface tractions (NUMERICS §2.11), with their net weight
 // (m - rho_f V) g, the fluid solving for the dynamic pressure.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -54,20 +55,48 @@ class AitkenRelaxation {
   std::vector<double> previous_;
 };
 
-/// A rigid body of the coupling: its dynamics and its index among the immersed bodies.
-struct FreeRigidBody {
-  int ib_index = 0;
-  RigidBody body;
-  double fluid_mass = 0.0;  // rho_f times its volume: the buoyancy
-  double size = 1.0;        // length that makes torque / size a force (the Aitken vector)
-};
-
 struct CouplingReport {
   int iterations = 0;           // fluid solves this step
   double interface_change = 0;  // last |W^{k+1} - W^k| / scale (0 for the explicit scheme)
   bool converged = true;
   StepReport fluid;             // of the last fluid solve
   std::vector<double> history;  // interface change of every sub-iteration
+};
+
+/// One coupled physical step on the stacked interface load W of any structure (rigid bodies'
+/// wrenches, membranes' vertex forces): explicit, or fixed-point sub-iterations with Aitken's
+/// relaxation on W, every one restarting the fluid step from level n.
+class PartitionedStep {
+ public:
+  explicit PartitionedStep(const CouplingOptions& opt);
+  ~PartitionedStep();
+
+  struct Structure {
+    /// Moves the structure from its level n over dt under the load w and places it into the IB.
+    std::function<void(const std::vector<double>& w, double dt)> trial;
+    /// The load of the fluid's current state on the structure, stacked like w.
+    std::function<std::vector<double>(const FluidSolver& solver)> load;
+    double scale = 0.0;  // floor of the load scale of the convergence test (the net weight)
+  };
+  /// w_n: the load the last step ended with; w_nm1: the one before (empty at first). Leaves the
+  /// fluid at t + dt and the structure at its last trial, which the caller keeps.
+  CouplingReport run(FluidSolver& solver, ImmersedBodies& ib, double dt, const std::vector<double>& w_n,
+                     const std::vector<double>& w_nm1, const Structure& s);
+  const CouplingOptions& options() const { return opt_; }
+
+ private:
+  struct SavedLevels;  // the fluid's levels n and n-1 and the last iterate (strong scheme)
+  CouplingOptions opt_;
+  AitkenRelaxation aitken_;
+  std::unique_ptr<SavedLevels> saved_;  // allocated at the first strong step
+};
+
+/// A rigid body of the coupling: its dynamics and its index among the immersed bodies.
+struct FreeRigidBody {
+  int ib_index = 0;
+  RigidBody body;
+  double fluid_mass = 0.0;  // rho_f times its volume: the buoyancy
+  double size = 1.0;        // length that makes torque / size a force (the Aitken vector)
 };
 
 /// Drives the free bodies of `ib` in reference units (fluid density 1).
@@ -95,7 +124,6 @@ class RigidBodyCoupling {
   bool restore(const std::vector<double>& data);
 
  private:
-  CouplingReport coupled_step(FluidSolver& solver, double dt);
   /// The rigid step from level n under the wrenches W (stacked), placed into the IB.
   std::vector<RigidBody> advance(const std::vector<double>& w, double dt) const;
   void place(const std::vector<RigidBody>& moved, double dt);
@@ -103,16 +131,13 @@ class RigidBodyCoupling {
   std::vector<double> stacked(const std::vector<Wrench>& w) const;
   double weight_scale() const;
 
-  struct SavedLevels;  // the fluid's levels n and n-1 and the last iterate (strong scheme)
-
   ImmersedBodies& ib_;
-  std::unique_ptr<SavedLevels> saved_;  // allocated at the first strong step
   std::vector<FreeRigidBody> bodies_;
+  std::vector<RigidBody> trial_;  // the bodies at the last trial of the step
   std::vector<Wrench> wrench_;
   std::vector<double> previous_;  // stacked wrench of the step before (predictor), empty at first
   Vec3 gravity_;
-  CouplingOptions opt_;
-  AitkenRelaxation aitken_;
+  PartitionedStep step_;
 };
 
 /// Net weight per unit body mass: a body of density ratio rho_s / rho_f = ratio in gravity g

@@ -1,0 +1,61 @@
+#pragma once
+// Membranes (capsules) in the flow (paper Section 4 with §3.4's shells, NUMERICS §4): each a
+// two-sided immersed body whose vertices are the material points of an MPM membrane. A step
+// advances the membrane under the fluid's load (the traction jump sigma_out n - sigma_in n per
+// triangle, a third to each vertex), places its new surface and vertex velocities into the IB and
+// solves the fluid; explicitly or with sub-iterations on the vertex loads (PartitionedStep).
+//
+// The fluid inside a closed membrane is incompressible, but the IB sets the membrane's velocity
+// and the fluid can only answer with pressure gradients: the pressure level of an enclosed
+// region is free (its mass balance is restored separately, fluid/residual.hpp), so nothing in the
+// fluid resists a change of the enclosed volume. The level is the Lagrange multiplier of the
+// volume: every membrane step solves (secant iterations) for the uniform interior pressure Pi
+// that keeps the enclosed volume of the moved surface at its initial value.
+#include <vector>
+
+#include "coupling/fsi.hpp"
+#include "solid/mpm_solver.hpp"
+
+namespace hibmpm {
+
+/// A membrane of the coupling: its MPM shell (reference units) and its index among the bodies.
+struct FreeMembrane {
+  int ib_index = 0;
+  MpmSolver solid;
+  double volume = 0.0;  // the enclosed volume the interior keeps (set from the surface if 0)
+};
+
+class MembraneCoupling {
+ public:
+  MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane> membranes, const CouplingOptions& opt);
+
+  /// Places the membranes at their current state (call before the first update of ib).
+  void place_membranes();
+  /// One coupled physical step of size dt (like RigidBodyCoupling::step).
+  CouplingReport step(FluidSolver& solver, double dt);
+
+  int count() const { return static_cast<int>(membranes_.size()); }
+  const FreeMembrane& membrane(int k) const { return membranes_.at(k); }
+  /// The interior pressure Pi of membrane k's volume constraint at the last step.
+  double volume_pressure(int k) const { return pressure_.at(k); }
+  /// Secant iterations of the volume constraint at the last step (largest over the membranes).
+  int volume_iterations() const { return volume_iterations_; }
+  /// Restart support: Pi, point positions and velocities, then the loads of the last two steps.
+  std::vector<double> save() const;
+  bool restore(const std::vector<double>& data);
+
+ private:
+  /// The membranes moved from level n over dt under the stacked vertex loads w.
+  std::vector<FreeMembrane> advance(const std::vector<double>& w, double dt, std::vector<double>& pressure);
+  void place(const std::vector<FreeMembrane>& moved, double dt);
+  std::vector<double> fluid_loads(const FluidSolver& solver);
+
+  ImmersedBodies& ib_;
+  std::vector<FreeMembrane> membranes_, trial_;
+  std::vector<double> pressure_, trial_pressure_;
+  std::vector<double> load_, previous_;  // stacked vertex loads of the last step and the one before
+  int volume_iterations_ = 0;
+  PartitionedStep step_;
+};
+
+}  // namespace hibmpm
