@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "ib/mesh_checks.hpp"
+#include "solid/shape_measures.hpp"
 #include "util/errors.hpp"
 #include "util/expression.hpp"
 
@@ -110,15 +111,20 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   std::vector<SurfaceMesh> at_rest;
   std::vector<PrescribedMotion> motion;
   std::vector<FreeRigidBody> free;
+  std::vector<FreeMembrane> membranes;
+  const Vec3 g = c.fluid.gravity * s.length / (s.velocity * s.velocity);
   Aabb near;
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
     names_.push_back(c.bodies[b].name);
     shapes_.push_back(c.bodies[b].shape);
+    deformation_normal_.push_back(c.bodies[b].deformation_normal);
     SurfaceMesh m = bodies.surfaces[b].mesh;
     for (Vec3& x : m.vertices) x /= s.length;
     const Aabb box = bounding_box(m.vertices);
     near.add(box.lo), near.add(box.hi);
     if (c.bodies[b].model == "rigid") free.push_back(free_body(c.bodies[b], int(b), m, c.fluid.density));
+    membrane_of_.push_back(c.bodies[b].model == "membrane" ? int(membranes.size()) : -1);
+    if (c.bodies[b].model == "membrane") membranes.push_back(membrane(c.bodies[b], int(b), m, c.fluid.density, g));
     at_rest.push_back(std::move(m));
     motion.push_back(prescribed_motion(c.bodies[b], s.length, s.velocity, 0.25 * c.time.dt / s.time()));
     moving_ = moving_ || c.bodies[b].moving();
@@ -138,7 +144,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   opt.two_sided = !c.bodies.empty() && c.bodies[0].two_sided;  // all or none (checked with the case)
   flux_correction_ = c.ib.volume_flux_correction == "on" || (c.ib.volume_flux_correction == "auto" && moving_);
   bodies_ = std::make_unique<ImmersedBodies>(grid, std::move(at_rest), std::move(motion), opt);
-  if (free.empty()) return;
+  if (free.empty() && membranes.empty()) return;
   CouplingOptions copt;
   copt.scheme = c.coupling.scheme == "explicit" ? CouplingScheme::explicit_staggered : CouplingScheme::strong;
   copt.tolerance = c.coupling.tolerance;
@@ -146,9 +152,37 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.initial_relaxation = c.coupling.relaxation;
   copt.aitken = c.coupling.aitken;
   copt.predictor = c.coupling.predictor;
-  const Vec3 g = c.fluid.gravity * s.length / (s.velocity * s.velocity);
+  if (!membranes.empty()) {
+    membranes_ = std::make_unique<MembraneCoupling>(*bodies_, std::move(membranes), copt);
+    membranes_->place_membranes();
+  }
+  if (free.empty()) return;
   coupling_ = std::make_unique<RigidBodyCoupling>(*bodies_, std::move(free), g, copt);
   coupling_->place_bodies();
+}
+
+// A membrane in reference units (fluid density 1, length and speed of the run): its vertices
+// are the material points, its mass the membrane's rho_s h0 per area, its weight less the
+// buoyancy of its own material (the fluid inside is the fluid's).
+FreeMembrane FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
+                                  const Vec3& gravity) const {
+  const double L = scale_.length, stress = scale_.pressure() * L;  // membrane forces per length
+  double edge = 0.0;
+  for (const Tri& t : m.triangles) edge += (m.vertices[t[1]] - m.vertices[t[0]]).norm();
+  edge /= double(m.triangles.size());
+  MpmParams prm;
+  prm.h = b.cell_size > 0.0 ? b.cell_size / L : edge;
+  prm.grid_anchor = b.center / L;
+  prm.flip = b.flip_ratio;
+  prm.cfl = b.cfl;
+  prm.local_damping = b.damping;
+  prm.gravity = net_gravity(gravity, b.density / fluid_density);
+  MembraneLaw law = MembraneMooneyRivlin{b.c1 * b.thickness / stress, b.c2 * b.thickness / stress, 1.0};
+  if (b.law == "neo_hookean") law = MembraneNeoHookean{b.surface_modulus / stress};
+  const MembraneModel model = b.membrane_model == "edge" ? MembraneModel::Edges : MembraneModel::Triangles;
+  FreeMembrane f{index, MpmSolver(m, law, b.density * b.thickness / (fluid_density * L), model, prm), 0.0};
+  for (Vec3& v : f.solid.points().v) v = b.velocity / scale_.velocity;
+  return f;
 }
 
 // A rigid body in reference units (fluid density 1): mass and inertia of the enclosed solid at
@@ -176,15 +210,15 @@ void FlowBodies::record_update() {
 }
 
 StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
-  if (!coupling_) {
+  if (!coupled()) {
     if (moving_) update(solver, solver.time() + dt);
     return solver.step(dt);
   }
-  last_coupling_ = coupling_->step(solver, dt);
-  record_update();  // the last placement of the step, the one the bodies keep
-  coupling_solves_ += last_coupling_.iterations;
-  ++coupling_steps_;
-  coupling_unconverged_ += !last_coupling_.converged;
+  if (membranes_) {
+    record_coupling(membranes_->step(solver, dt));
+    return last_coupling_.fluid;
+  }
+  record_coupling(coupling_->step(solver, dt));
   // Without a contact model a body that comes within wall_gap spacings of the domain boundary ends
   // the run: closer, the probes of its IB nodes facing the wall (up to one spacing to the node and
   // two beyond it) leave the fluid, and the ten Cate runs blew up at gaps of 2.0-2.4 spacings.
@@ -202,13 +236,24 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
   return last_coupling_.fluid;
 }
 
+void FlowBodies::record_coupling(const CouplingReport& r) {
+  last_coupling_ = r;
+  record_update();  // the last placement of the step, the one the bodies keep
+  coupling_solves_ += r.iterations;
+  ++coupling_steps_;
+  coupling_unconverged_ += !r.converged;
+}
+
 std::vector<double> FlowBodies::checkpoint() const {
+  if (membranes_) return membranes_->save();
   return coupling_ ? coupling_->save() : std::vector<double>{};
 }
 
 void FlowBodies::restore(const std::vector<double>& data, const fs::path& file) {
-  if (!coupling_) return;
-  if (!coupling_->restore(data))
+  if (membranes_ && !membranes_->restore(data))
+    throw InputError(fmt::format("checkpoint '{}' does not hold the state of this case's {} membranes", file.string(),
+                                 membranes_->count()));
+  if (coupling_ && !coupling_->restore(data))
     throw InputError(fmt::format("checkpoint '{}' does not hold the state of this case's {} rigid bodies",
                                  file.string(), coupling_->count()));
 }
@@ -226,7 +271,11 @@ std::vector<std::string> FlowBodies::columns() const {
     for (const char* q : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "tx", "ty", "tz", "fx_surface",
                           "fy_surface", "fz_surface", "tx_surface", "ty_surface", "tz_surface"})
       c.push_back(fmt::format("{}.{}", n, q));
-  if (coupling_) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
+  for (std::size_t b = 0; b < names_.size(); ++b)
+    if (membrane_of_[b] >= 0)
+      for (const char* q : {"D", "angle_deg", "a1", "a2", "a3", "volume_change", "interior_pressure"})
+        c.push_back(fmt::format("{}.{}", names_[b], q));
+  if (coupled()) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
   return c;
 }
 
@@ -243,7 +292,15 @@ void FlowBodies::append_values(std::vector<double>& row) const {
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].force[d] * force : 0.0);
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].torque[d] * torque : 0.0);
   }
-  if (coupling_) row.insert(row.end(), {double(last_coupling_.iterations), last_coupling_.interface_change});
+  for (int b = 0; b < count(); ++b) {
+    if (membrane_of_[b] < 0) continue;
+    const FreeMembrane& m = membranes_->membrane(membrane_of_[b]);
+    const ShapeMeasures sh = shape_measures(bodies_->surfaces()[b], deformation_normal_[b]);
+    row.insert(row.end(), {sh.taylor, sh.inclination * 180.0 / M_PI, sh.semi_axes[0] * scale_.length,
+                           sh.semi_axes[1] * scale_.length, sh.semi_axes[2] * scale_.length, sh.volume / m.volume - 1.0,
+                           membranes_->volume_pressure(membrane_of_[b]) * scale_.pressure()});
+  }
+  if (coupled()) row.insert(row.end(), {double(last_coupling_.iterations), last_coupling_.interface_change});
 }
 
 fs::path FlowBodies::surface_file(const fs::path& out, const std::string& name, long long step) {
@@ -258,8 +315,10 @@ void FlowBodies::write_surfaces(const fs::path& out, long long step, double time
       const RigidMotion& mo = bodies_->motions()[b];
       const std::size_t nt = m.triangles.size();
       std::vector<double> x(3 * m.vertices.size()), vel(3 * m.vertices.size());
+      const bool deforming = bodies_->deforming(b);
       for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-        const Vec3 u = mo.velocity_at(m.vertices[v]) * scale_.velocity;
+        const Vec3 u =
+            (deforming ? bodies_->vertex_motion(b).velocity[v] : mo.velocity_at(m.vertices[v])) * scale_.velocity;
         for (int d = 0; d < 3; ++d) x[3 * v + d] = m.vertices[v][d] * scale_.length, vel[3 * v + d] = u[d];
       }
       std::vector<double> p(nt, 0.0), t(3 * nt, 0.0), shear(3 * nt, 0.0);
@@ -298,6 +357,13 @@ Json FlowBodies::summary() const {
       j["force_surface_N"] = Json::Array{tr.force[0] * force, tr.force[1] * force, tr.force[2] * force};
       j["torque_surface_Nm"] = Json::Array{tr.torque[0] * torque, tr.torque[1] * torque, tr.torque[2] * torque};
     }
+    if (membrane_of_[b] >= 0) {
+      const ShapeMeasures sh = shape_measures(bodies_->surfaces()[b], deformation_normal_[b]);
+      j["taylor_D"] = sh.taylor;
+      j["inclination_deg"] = sh.inclination * 180.0 / M_PI;
+      j["aspect_ratio"] = sh.aspect_ratio();
+      j["volume_change"] = sh.volume / membranes_->membrane(membrane_of_[b]).volume - 1.0;
+    }
     list.push_back(j);
   }
   Json s = Json::object();
@@ -310,7 +376,7 @@ Json FlowBodies::summary() const {
   s["fresh_nodes"] = (double)fresh_nodes_;
   s["fresh_forced"] = (double)fresh_forced_;
   s["volume_flux_correction"] = flux_correction_;
-  if (coupling_) {
+  if (coupled()) {
     Json cj = Json::object();
     cj["steps"] = (double)coupling_steps_;
     cj["fluid_solves"] = (double)coupling_solves_;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coupling/fsi.hpp"
+#include "coupling/membrane_coupling.hpp"
 #include "coupling/setup.hpp"
 #include "ib/immersed_bodies.hpp"
 #include "io/vtk.hpp"
@@ -38,8 +39,9 @@ class FlowBodies {
 
   int count() const { return bodies_ ? bodies_->count() : 0; }
   bool moving() const { return moving_; }
-  /// Whether some body is rigid: its motion comes from the FSI coupling (coupling/fsi.hpp).
-  bool coupled() const { return coupling_ != nullptr; }
+  /// Whether some body is rigid or a membrane: its motion comes from the FSI coupling
+  /// (coupling/fsi.hpp, coupling/membrane_coupling.hpp).
+  bool coupled() const { return coupling_ != nullptr || membranes_ != nullptr; }
   /// Whether the §2.10 volume-flux correction is on (immersed_boundary.volume_flux_correction).
   bool volume_flux_correction() const { return flux_correction_; }
 
@@ -76,11 +78,18 @@ class FlowBodies {
   /// Adds the last ImmersedBodies update to the summary's counters.
   void record_update();
   FreeRigidBody free_body(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density) const;
+  FreeMembrane membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
+                        const Vec3& gravity) const;
+  /// The coupling's report of the step and its counters.
+  void record_coupling(const CouplingReport& r);
 
   std::vector<std::string> names_, notes_;
   std::vector<std::string> shapes_;
   std::unique_ptr<ImmersedBodies> bodies_;
   std::unique_ptr<RigidBodyCoupling> coupling_;
+  std::unique_ptr<MembraneCoupling> membranes_;
+  std::vector<int> membrane_of_;         // per body: its index in membranes_, -1 if none
+  std::vector<int> deformation_normal_;  // per body: the normal axis of the plane of D
   CouplingReport last_coupling_;
   long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;
   Aabb domain_;        // of the grid nodes (reference units): a rigid body must stay inside

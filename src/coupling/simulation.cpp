@@ -173,6 +173,7 @@ class Run {
       bodies_->update(*solver_, solver_->time());
     } else {
       bodies_->update(*solver_, solver_->time());
+      if (cfg_.fluid.initial_wall_shear) set_wall_shear();
       solver_->initialize();
     }
     bodies_->sample(*solver_);
@@ -226,6 +227,30 @@ class Run {
 
  private:
   double sim_time() const { return solver_->time() * scale_.time(); }
+
+  // fluid.initial = "wall_shear": u = U_lo + (U_hi - U_lo) s, s the position between the two
+  // moving walls (0 at the low one), the steady flow they drive; pressure 0.
+  void set_wall_shear() {
+    const int d = cfg_.shear_axis();
+    const Vec3 lo = cfg_.faces[2 * d].condition.velocity / scale_.velocity;
+    const Vec3 hi = cfg_.faces[2 * d + 1].condition.velocity / scale_.velocity;
+    double range[2] = {1e300, 1e300};  // min x_d and min -x_d
+    for_each(grid_->owned(), [&](int i, int j, int k) {
+      range[0] = std::min(range[0], grid_->x(i, j, k)[d]);
+      range[1] = std::min(range[1], -grid_->x(i, j, k)[d]);
+    });
+    MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_DOUBLE, MPI_MIN, comm_);
+    FlowState& q = solver_->state();
+    for_each(grid_->owned(), [&](int i, int j, int k) {
+      const double s = (grid_->x(i, j, k)[d] - range[0]) / (-range[1] - range[0]);
+      const Vec3 u = lo + s * (hi - lo);
+      q.p(i, j, k) = 0.0;
+      q.u(i, j, k) = u[0];
+      q.v(i, j, k) = u[1];
+      q.w(i, j, k) = u[2];
+    });
+    q.exchange();
+  }
 
   // A left-handed or folded grid gives non-positive dual-cell volumes: refuse it.
   void check_cell_volumes() const {

@@ -91,6 +91,7 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     b.velocity = f.vec3(at + ".velocity");
     b.angular_velocity = f.vec3(at + ".angular_velocity");
     b.two_sided = f.boolean(at + ".two_sided");
+    b.deformation_normal = int(f.string(at + ".deformation_normal")[0] - 'x');
     for (auto [key, out] : {std::pair{".velocity_function", &b.velocity_function},
                             std::pair{".angular_velocity_function", &b.angular_velocity_function}}) {
       const auto texts = f.strings(at + key);
@@ -132,11 +133,15 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
                                                   "function; use model = \"prescribed\"",
                                                   at));
     if (!c.solid_only) {  // what a flow run can do with a body so far
-      if (b.model != "fixed" && b.model != "prescribed" && b.model != "rigid")
+      if (b.model == "mpm_solid")
         ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": bodies in a flow are \"fixed\", "
-                                                    "\"prescribed\" or \"rigid\" so far (the MPM coupling is not "
-                                                    "available yet)",
+                                                    "\"prescribed\", \"rigid\" or \"membrane\" so far (the "
+                                                    "volumetric MPM coupling is not available yet)",
                                                     at, b.model));
+      if (b.model == "membrane" && !b.two_sided)
+        ck.fail(
+            f.where(at + ".two_sided"),
+            fmt::format("'{}' is a membrane in a flow: it has fluid on both sides; set '{}.two_sided' = true", at, at));
       if (b.model == "rigid" && !(b.density > 0.0))
         ck.fail(f.where(at + ".density"),
                 fmt::format("'{}.density' must be positive for a rigid body (its mass and inertia)", at));
@@ -149,8 +154,8 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
       if (b.two_sided && b.model == "rigid")
         ck.fail(f.where(at + ".two_sided"),
                 fmt::format("'{}.two_sided' = true: a free rigid shell would carry the fluid inside it, which "
-                            "the rigid-body coupling does not count; two-sided bodies are \"fixed\" or "
-                            "\"prescribed\" so far",
+                            "the rigid-body coupling does not count; two-sided bodies are \"fixed\", "
+                            "\"prescribed\" or \"membrane\" so far",
                             at));
       if (i > 0 && b.two_sided != c.bodies[0].two_sided)
         ck.fail(f.where(at + ".two_sided"),
@@ -158,7 +163,7 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
                             "or all two-sided",
                             at, b.two_sided, c.bodies[0].two_sided));
     }
-    if (c.solid_only) {  // what the solid-only path can run (the rest comes with the IB coupling)
+    if (c.solid_only) {  // what the solid-only path can run
       if (b.model != "membrane")
         ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": a solid-only run supports \"membrane\" "
                                                     "bodies so far",
@@ -167,6 +172,8 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
         ck.fail(f.where(at + ".shape"), fmt::format("'{}.shape' = \"{}\": a solid-only run supports \"sphere\" so "
                                                     "far",
                                                     at, b.shape));
+    }
+    if (b.model == "membrane") {
       if (!(b.density > 0.0))
         ck.fail(f.where(at + ".density"), fmt::format("'{}.density' must be positive for a membrane (its mass is "
                                                       "density x thickness per area)",
@@ -333,9 +340,17 @@ CaseConfig build_case_config(const CaseFile& f) {
     ck.fail(f.where("boundary.xmin.kind"), "the radial direction (i) of an annulus grid cannot be periodic");
 
   // Fluid, solver, time.
-  c.fluid = {f.number("fluid.density"),          f.number("fluid.viscosity"),
-             f.vec3("fluid.gravity"),              f.vec3("fluid.body_force"),
-             f.number("fluid.reference_length"),   f.number("fluid.reference_velocity")};
+  c.fluid = {f.number("fluid.density"),
+             f.number("fluid.viscosity"),
+             f.vec3("fluid.gravity"),
+             f.vec3("fluid.body_force"),
+             f.number("fluid.reference_length"),
+             f.number("fluid.reference_velocity"),
+             f.string("fluid.initial") == "wall_shear"};
+  if (c.fluid.initial_wall_shear && c.shear_axis() < 0)
+    ck.fail(f.where("fluid.initial"),
+            "fluid.initial = \"wall_shear\" needs two facing boundaries of kind "
+            "\"moving_wall\" (e.g. boundary.ymin and boundary.ymax)");
   SolverConfig& s = c.solver;
   s.pseudo_scheme = f.string("solver.pseudo_scheme");
   s.time_scheme = f.string("solver.time_scheme");

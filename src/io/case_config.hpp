@@ -50,6 +50,7 @@ struct FluidConfig {
   Vec3 gravity = Vec3::Zero();
   Vec3 body_force = Vec3::Zero();
   double reference_length = 0.0, reference_velocity = 0.0;
+  bool initial_wall_shear = false;  // fluid.initial = "wall_shear"
 };
 
 // Initialised members: a solid-only case never reads [solver], and its
@@ -109,6 +110,7 @@ struct BodyConfig {
   Vec3 velocity = Vec3::Zero(), angular_velocity = Vec3::Zero();
   std::array<std::string, 3> velocity_function, angular_velocity_function;  // "" = the constant
   bool two_sided = false;
+  int deformation_normal = 2;  // axis (0, 1, 2) normal to the plane of a membrane's D and angle
   double density = 0.0;
   std::string law, membrane_model;
   double c1 = 0.0, c2 = 0.0, bulk_modulus = 0.0, thickness = 0.0, surface_modulus = 0.0;
@@ -135,6 +137,14 @@ struct CaseConfig {
   bool solid_only = false;
   OutputConfig output;
   std::vector<MonitorConfig> monitors;
+  /// The direction whose two faces are both moving walls (the first), -1 if none.
+  int shear_axis() const {
+    for (int d = 0; d < 3; ++d)
+      if (faces[2 * d].condition.kind == FaceKind::moving_wall &&
+          faces[2 * d + 1].condition.kind == FaceKind::moving_wall)
+        return d;
+    return -1;
+  }
 };
 
 /// Builds the typed case; throws InputError naming file, line and key.

@@ -119,6 +119,10 @@ std::vector<KeySpec> build_keys() {
                         "Force per unit mass on the fluid, e.g. the mean pressure gradient -dp/dx / rho that "
                         "drives a periodic channel."),
                     3));
+  k.push_back(one_of(key("fluid.initial", T::string, "-", "\"rest\"",
+                         "Initial velocity: `rest`, or `wall_shear`, the linear profile between the two moving "
+                         "walls facing each other (the steady Couette flow they drive; the capsule cases)."),
+                     {"rest", "wall_shear"}));
   k.push_back(at_least(key("fluid.reference_length", T::number, "m", "0.0",
                            "Length scale of the internal non-dimensionalisation; 0 = the first body's diameter, else "
                            "the smallest domain extent."),
@@ -271,8 +275,12 @@ std::vector<KeySpec> build_keys() {
                     3));
   k.push_back(key("body[].two_sided", T::boolean, "-", "false",
                   "Fluid on both sides of the surface (membranes, capsules): each side reconstructed from its own "
-                  "side, the fluid inside a closed region of its own. `fixed` and `prescribed` bodies; all bodies of "
-                  "a run or none."));
+                  "side, the fluid inside a closed region of its own. `fixed`, `prescribed` and `membrane` bodies "
+                  "(a membrane in a flow must be two-sided); all bodies of a run or none."));
+  k.push_back(one_of(key("body[].deformation_normal", T::string, "-", "\"z\"",
+                         "Normal of the plane of the deformation monitors of a `membrane` (`D`, `angle_deg`): the "
+                         "shear plane of a capsule in u = gamma y e_x is `z`."),
+                     {"x", "y", "z"}));
   k.push_back(sized(key("body[].fixed_points", T::integer_array, "-", "[]",
                         "Indices of surface nodes held fixed (MPM bodies)."),
                     0));

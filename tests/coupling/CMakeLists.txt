@@ -2,3 +2,6 @@
 # and strongly coupled schemes, heavy and light bodies), 1 and 2 ranks; about a minute each, so
 # not in the sanitizer pass (the coupling runs there inside test_cli's settling sphere).
 hibmpm_add_test(test_coupling_fsi SOURCES test_fsi.cpp RANKS 1 2 LABELS coupling slow)
+# Membranes in the flow: a stretched Mooney-Rivlin sphere in fluid at rest keeps its volume and
+# carries the Laplace pressure of its tension (explicit and strong schemes, 1 and 2 ranks).
+hibmpm_add_test(test_coupling_membrane SOURCES test_membrane_coupling.cpp RANKS 1 2 LABELS coupling)
