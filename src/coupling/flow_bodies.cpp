@@ -153,7 +153,9 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.aitken = c.coupling.aitken;
   copt.predictor = c.coupling.predictor;
   if (!membranes.empty()) {
-    membranes_ = std::make_unique<MembraneCoupling>(*bodies_, std::move(membranes), copt);
+    membranes_ = std::make_unique<MembraneCoupling>(
+        *bodies_, std::move(membranes), copt,
+        c.coupling.membrane_load == "probes" ? MembraneLoad::probes : MembraneLoad::balance);
     membranes_->place_membranes();
   }
   if (free.empty()) return;

@@ -89,7 +89,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     const std::vector<double> w_new = s.load(solver);
     std::vector<double> r(w.size());
     for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
-    const double scale = std::max(norm(w_new), s.scale);
+    const double scale = std::max(norm(w_new), s.scale());
     rep.interface_change = scale > 0.0 ? norm(r) / scale : 0.0;
     rep.history.push_back(rep.interface_change);
     if (rep.interface_change <= opt_.tolerance) break;
@@ -183,7 +183,7 @@ CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
       place(trial_, h);
     };
     s.load = [&](const FluidSolver& f) { return fluid_wrenches(f); };
-    s.scale = weight_scale();
+    s.scale = [this] { return weight_scale(); };
     const CouplingReport rep = step_.run(solver, ib_, dt, w_n, previous_, s);
     // The bodies take the placement the last fluid solve saw; the wrench it returned (within the
     // tolerance of that placement's) starts the next step.

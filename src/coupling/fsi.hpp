@@ -76,7 +76,8 @@ class PartitionedStep {
     std::function<void(const std::vector<double>& w, double dt)> trial;
     /// The load of the fluid's current state on the structure, stacked like w.
     std::function<std::vector<double>(const FluidSolver& solver)> load;
-    double scale = 0.0;  // floor of the load scale of the convergence test (the net weight)
+    /// Floor of the load scale of the convergence test (rigid bodies: the net weight), after a load.
+    std::function<double()> scale;
   };
   /// w_n: the load the last step ended with; w_nm1: the one before (empty at first). Leaves the
   /// fluid at t + dt and the structure at its last trial, which the caller keeps.

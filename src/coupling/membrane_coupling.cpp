@@ -15,10 +15,27 @@ constexpr int kVolumeIterations = 12;
 double volume_of(const MpmSolver& m) {
   return enclosed_volume(m.points().x, m.triangles());
 }
+
+// A triangle whose normal turns against a vertex normal (area-weighted, of the triangles around
+// the vertex) has folded over: the surface no longer bounds a region, the IB cannot classify it.
+bool folded(const std::vector<Vec3>& x, const std::vector<Tri>& tris) {
+  std::vector<Vec3> vn(x.size(), Vec3::Zero());
+  for (const Tri& t : tris) {
+    const Vec3 a = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+    for (int c = 0; c < 3; ++c) vn[t[c]] += a;
+  }
+  for (const Tri& t : tris) {
+    const Vec3 a = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
+    for (int c = 0; c < 3; ++c)
+      if (!(a.dot(vn[t[c]]) > 0.0)) return true;
+  }
+  return false;
+}
 }  // namespace
 
-MembraneCoupling::MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane> membranes, const CouplingOptions& opt)
-    : ib_(ib), membranes_(std::move(membranes)), pressure_(membranes_.size(), 0.0), step_(opt) {
+MembraneCoupling::MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane> membranes, const CouplingOptions& opt,
+                                   MembraneLoad load)
+    : ib_(ib), membranes_(std::move(membranes)), pressure_(membranes_.size(), 0.0), load_source_(load), step_(opt) {
   std::size_t n = 0;
   for (FreeMembrane& m : membranes_) {
     if (m.ib_index < 0 || m.ib_index >= ib_.count())
@@ -78,6 +95,10 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
     }
     if (!std::isfinite(p0) || !std::isfinite(volume_of(m0.solid)))
       throw NumericalError("membrane: the volume constraint did not converge (non-finite pressure or volume)");
+    if (folded(m0.solid.points().x, m0.solid.triangles()))
+      throw NumericalError(
+          "membrane: the surface folded over (a triangle turned against its neighbours); the coupling is "
+          "unstable at this time step and membrane mass (docs/fsi.md, \"Membranes\")");
     pressure[k] = p0;
     volume_iterations_ = std::max(volume_iterations_, it);
     moved.push_back(std::move(m0));
@@ -106,8 +127,15 @@ void MembraneCoupling::place_membranes() {
 std::vector<double> MembraneCoupling::fluid_loads(const FluidSolver& solver) {
   std::size_t at = 0;
   for (const FreeMembrane& m : membranes_) {
-    const SurfaceTraction t = ib_.traction(solver, m.ib_index);
     const SurfaceMesh& s = ib_.surfaces()[m.ib_index];
+    if (load_source_ == MembraneLoad::balance) {
+      const std::vector<Vec3> f = ib_.balance_vertex_loads(solver, m.ib_index);
+      for (std::size_t v = 0; v < f.size(); ++v)
+        for (int d = 0; d < 3; ++d) load_[at + 3 * v + d] = f[v][d];
+      at += 3 * s.vertices.size();
+      continue;
+    }
+    const SurfaceTraction t = ib_.traction(solver, m.ib_index);
     for (std::size_t e = at; e < at + 3 * s.vertices.size(); ++e) load_[e] = 0.0;
     for (std::size_t tri = 0; tri < s.triangles.size(); ++tri) {
       const Vec3 f = t.traction[tri] * (triangle_area(s.vertices, s.triangles[tri]) / 3.0);
@@ -129,6 +157,17 @@ CouplingReport MembraneCoupling::step(FluidSolver& solver, double dt) {
       place(trial_, h);
     };
     s.load = [&](const FluidSolver& f) { return fluid_loads(f); };
+    // A membrane in equilibrium under its interior pressure carries little fluid load: the
+    // pressure's own vertex loads set the scale.
+    s.scale = [&] {
+      double sum = 0.0;
+      for (std::size_t k = 0; k < trial_.size(); ++k) {
+        std::vector<Vec3> f(trial_[k].solid.points().size(), Vec3::Zero());
+        add_pressure_forces(trial_[k].solid.points().x, trial_[k].solid.triangles(), trial_pressure_[k], f);
+        for (const Vec3& v : f) sum += v.squaredNorm();
+      }
+      return std::sqrt(sum);
+    };
     const CouplingReport rep = step_.run(solver, ib_, dt, w_n, previous_, s);
     membranes_ = std::move(trial_);
     pressure_ = trial_pressure_;

@@ -18,6 +18,16 @@
 
 namespace hibmpm {
 
+/// Where a membrane's vertex loads come from.
+enum class MembraneLoad {
+  /// The discrete momentum exchange of the IB nodes (ImmersedBodies::balance_vertex_loads): what
+  /// the fluid equations put into the layer; its total is the balance force.
+  balance,
+  /// The probe tractions of both sides (surface_traction), a third of each triangle's to its
+  /// vertices: low by the near-wall profile's curvature on coarse grids (docs/fsi.md).
+  probes,
+};
+
 /// A membrane of the coupling: its MPM shell (reference units) and its index among the bodies.
 struct FreeMembrane {
   int ib_index = 0;
@@ -27,7 +37,8 @@ struct FreeMembrane {
 
 class MembraneCoupling {
  public:
-  MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane> membranes, const CouplingOptions& opt);
+  MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane> membranes, const CouplingOptions& opt,
+                   MembraneLoad load = MembraneLoad::balance);
 
   /// Places the membranes at their current state (call before the first update of ib).
   void place_membranes();
@@ -55,6 +66,7 @@ class MembraneCoupling {
   std::vector<double> pressure_, trial_pressure_;
   std::vector<double> load_, previous_;  // stacked vertex loads of the last step and the one before
   int volume_iterations_ = 0;
+  MembraneLoad load_source_;
   PartitionedStep step_;
 };
 

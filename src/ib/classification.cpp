@@ -165,9 +165,7 @@ std::uint8_t IbClassifier::inside_label(const Vec3& p, int near, bool two_sided)
   if (!two_sided) return 1;
   if (near < 0) {
     // A far node: its container's surface is the nearest one (the bodies neither overlap nor nest).
-    const Aabb& b = bins_.bounds();
-    const double reach = (b.hi - b.lo).norm() + (p - p.cwiseMax(b.lo).cwiseMin(b.hi)).norm();
-    near = bins_.closest(p, 2.0 * reach + 1e-300).triangle;
+    near = bins_.closest_anywhere(p).triangle;
   }
   return static_cast<std::uint8_t>(1 + body_of_[near]);
 }
@@ -346,7 +344,10 @@ IbClassifier::Result IbClassifier::classify(const std::vector<SurfaceMesh>& bodi
       c = near_[near_id_[o]];
     } else {
       // The segment to a solid neighbour crosses the surface: the closest point is within it.
-      const TriangleBins::Closest q = bins_.closest(p, std::sqrt(reach2) * (1 + 1e-9) + on_surface_);
+      TriangleBins::Closest q = bins_.closest(p, std::sqrt(reach2) * (1 + 1e-9) + on_surface_);
+      // None there: the sides disagree with the surface, which only a self-intersecting surface
+      // does (a folded membrane); the nearest point anywhere keeps the node's record valid.
+      if (q.triangle < 0) q = bins_.closest_anywhere(p);
       c = {q.triangle, q.at};
     }
     res.ib_nodes.push_back(make_ib_node({i, j, k}, p, c, label != 0));

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "grid/metrics.hpp"
+#include "ib/spatial_index.hpp"
 
 namespace hibmpm {
 
@@ -150,7 +151,11 @@ void ImmersedBodies::update(FluidSolver& solver, double t) {
 void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes) {
   const std::size_t n = surfaces_.size();
   members_.assign(n, {});
-  for (const IbNode& node : ib_nodes) members_[node.body].push_back(node.ijk);
+  feet_.assign(n, {});
+  for (const IbNode& node : ib_nodes) {
+    members_[node.body].push_back(node.ijk);
+    feet_[node.body].push_back({node.triangle, node.weights});
+  }
   std::vector<Aabb> boxes;
   for (const SurfaceMesh& m : surfaces_) boxes.push_back(bounding_box(m.vertices));
   for_each(grid_.owned(), [&](int i, int j, int k) {
@@ -166,7 +171,7 @@ void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNo
         const double w = winding_number(surfaces_[b].vertices, surfaces_[b].triangles, x);
         if (w > best) best = w, body = int(b);
       }
-    if (body >= 0) members_[body].push_back({i, j, k});
+    if (body >= 0) members_[body].push_back({i, j, k}), feet_[body].push_back({-1, {}});
   });
 }
 
@@ -185,39 +190,47 @@ void ImmersedBodies::assign_nodes(const NodeFlags& flags, const std::vector<IbNo
 // face to the fluid (Reynolds transport; S outward, V_b the body's velocity at the face, u the
 // face average): without it a sphere translating at Re 20, d/h 8, felt 27 % less drag than the
 // same sphere in a stream (tests/ib/test_moving_body_force.cpp).
-std::vector<Wrench> ImmersedBodies::momentum_wrenches(const FluidSolver& solver) const {
+template <class Exchange>
+void ImmersedBodies::for_each_exchange(const FluidSolver& solver, int b, Exchange&& exchange) const {
   const Metrics& m = solver.metrics();
   const NodeFlags& flags = solver.flags();
   const FlowState& q = solver.state();
   const BodyField& velocity = recon_->kinematics().velocity;
+  for (std::size_t e = 0; e < members_[b].size(); ++e) {
+    const Int3& p = members_[b][e];
+    const std::ptrdiff_t o = grid_.offset(p[0], p[1], p[2]);
+    const Vec3 xp = grid_.x(p[0], p[1], p[2]);
+    for (int l = 0; l < 3; ++l)
+      for (int side : {-1, 1}) {
+        Int3 nb = p;
+        nb[l] += side;
+        const std::ptrdiff_t on = grid_.offset(nb[0], nb[1], nb[2]), lower = side > 0 ? o : on;
+        const Vec3 xf = 0.5 * (xp + grid_.x(nb[0], nb[1], nb[2]));
+        const std::array<double, 4> f = solver.face_flux(l, lower);
+        const Vec3 S(side * m.face_area[l][0].data()[lower], side * m.face_area[l][1].data()[lower],
+                     side * m.face_area[l][2].data()[lower]);
+        const Vec3 u(0.5 * (q[1].data()[o] + q[1].data()[on]), 0.5 * (q[2].data()[o] + q[2].data()[on]),
+                     0.5 * (q[3].data()[o] + q[3].data()[on]));
+        Vec3 in = -side * Vec3(f[1], f[2], f[3]);  // momentum into the set through this face
+        const NodeKind kind = flags(nb[0], nb[1], nb[2]);
+        if (kind != NodeKind::ib && kind != NodeKind::solid && kind != NodeKind::exterior)
+          in += u * velocity(b, xf).dot(S);
+        exchange(e, xf, S, u, in);
+      }
+  }
+}
+
+std::vector<Wrench> ImmersedBodies::momentum_wrenches(const FluidSolver& solver) const {
   const double inv_re = 1.0 / solver.params().reynolds;
   std::vector<double> sum(6 * surfaces_.size(), 0.0);
   for (std::size_t b = 0; b < surfaces_.size(); ++b) {
     const Vec3 c = motions_[b].center;
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    for (const Int3& p : members_[b]) {
-      const std::ptrdiff_t o = grid_.offset(p[0], p[1], p[2]);
-      const Vec3 xp = grid_.x(p[0], p[1], p[2]);
-      for (int l = 0; l < 3; ++l)
-        for (int side : {-1, 1}) {
-          Int3 nb = p;
-          nb[l] += side;
-          const std::ptrdiff_t on = grid_.offset(nb[0], nb[1], nb[2]), lower = side > 0 ? o : on;
-          const Vec3 r = 0.5 * (xp + grid_.x(nb[0], nb[1], nb[2])) - c;
-          const std::array<double, 4> f = solver.face_flux(l, lower);
-          const Vec3 s(side * m.face_area[l][0].data()[lower], side * m.face_area[l][1].data()[lower],
-                       side * m.face_area[l][2].data()[lower]);
-          const Vec3 u(0.5 * (q[1].data()[o] + q[1].data()[on]), 0.5 * (q[2].data()[o] + q[2].data()[on]),
-                       0.5 * (q[3].data()[o] + q[3].data()[on]));
-          Vec3 in = -side * Vec3(f[1], f[2], f[3]);  // momentum into the set through this face
-          const NodeKind kind = flags(nb[0], nb[1], nb[2]);
-          if (kind != NodeKind::ib && kind != NodeKind::solid && kind != NodeKind::exterior)
-            in += u * velocity(int(b), r + c).dot(s);
-          torque += inv_re * u.cross(s);
-          force += in;
-          torque += r.cross(in);
-        }
-    }
+    for_each_exchange(solver, int(b), [&](std::size_t, const Vec3& xf, const Vec3& S, const Vec3& u, const Vec3& in) {
+      torque += inv_re * u.cross(S);
+      force += in;
+      torque += (xf - c).cross(in);
+    });
     for (int d = 0; d < 3; ++d) {
       sum[6 * b + d] = force[d];
       sum[6 * b + 3 + d] = torque[d];
@@ -230,6 +243,32 @@ std::vector<Wrench> ImmersedBodies::momentum_wrenches(const FluidSolver& solver)
     w[b].torque = Vec3(sum[6 * b + 3], sum[6 * b + 4], sum[6 * b + 5]);
   }
   return w;
+}
+
+// Each IB node hands what enters it to the vertices of the triangle of its foot point, with the
+// foot's barycentric weights; a solid node (whose faces meet the fluid only next to the domain
+// boundary) to the closest triangle, looked up here as it is rare.
+std::vector<Vec3> ImmersedBodies::balance_vertex_loads(const FluidSolver& solver, int b) const {
+  if (!recon_) throw std::logic_error("ImmersedBodies::balance_vertex_loads before the first update");
+  const SurfaceMesh& s = surfaces_.at(b);
+  std::vector<double> f(3 * s.vertices.size(), 0.0);
+  std::unique_ptr<TriangleBins> bins;
+  for_each_exchange(solver, b, [&](std::size_t e, const Vec3&, const Vec3&, const Vec3&, const Vec3& in) {
+    Foot foot = feet_[b][e];
+    if (foot.triangle < 0) {
+      if (!bins) bins = std::make_unique<TriangleBins>(s.vertices, s.triangles);
+      const Int3& p = members_[b][e];
+      const TriangleBins::Closest c = bins->closest_anywhere(grid_.x(p[0], p[1], p[2]));
+      foot = {c.triangle, c.at.weights};
+    }
+    const Tri& t = s.triangles[foot.triangle];
+    for (int v = 0; v < 3; ++v)
+      for (int d = 0; d < 3; ++d) f[3 * std::size_t(t[v]) + d] += foot.weights[v] * in[d];
+  });
+  MPI_Allreduce(MPI_IN_PLACE, f.data(), int(f.size()), MPI_DOUBLE, MPI_SUM, grid_.comm());
+  std::vector<Vec3> out(s.vertices.size());
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] = Vec3(f[3 * v], f[3 * v + 1], f[3 * v + 2]);
+  return out;
 }
 
 SurfaceTraction ImmersedBodies::traction(const FluidSolver& solver, int body) const {

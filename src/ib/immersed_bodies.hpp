@@ -109,9 +109,19 @@ class ImmersedBodies {
   /// reconstruction sets (docs/immersed-boundary.md: why the layer's own momentum is left out).
   /// Costs six face fluxes per IB and solid node. Collective.
   std::vector<Wrench> momentum_wrenches(const FluidSolver& solver) const;
+  /// The same momentum exchange of body b per surface vertex: every IB node's net inflow goes to
+  /// the vertices of its foot point's triangle with the foot's barycentric weights. Sums to the
+  /// force of momentum_wrenches. For a two-sided membrane it is the load sigma_out n - sigma_in n
+  /// of the discrete equations (the part of the stress the Laplacian viscous flux leaves out,
+  /// mu grad u^T n, has no jump across a membrane). Collective.
+  std::vector<Vec3> balance_vertex_loads(const FluidSolver& solver, int b) const;
 
  private:
   void assign_nodes(const NodeFlags& flags, const std::vector<IbNode>& ib_nodes);
+  /// Calls exchange(member, face centre, outward face area S, face velocity, momentum into the set)
+  /// for every face of body b's IB and solid nodes (the faces inside the set cancel in sums).
+  template <class Exchange>
+  void for_each_exchange(const FluidSolver& solver, int b, Exchange&& exchange) const;
 
   const Grid& grid_;
   std::vector<SurfaceMesh> at_rest_, surfaces_;
@@ -126,6 +136,11 @@ class ImmersedBodies {
   double time_ = 0.0;
   // Owned-node offsets of the IB and solid nodes of every body (the balance set).
   std::vector<std::vector<Int3>> members_;
+  struct Foot {
+    int triangle;  // -1 for a solid node
+    std::array<double, 3> weights;
+  };
+  std::vector<std::vector<Foot>> feet_;  // of the IB members (parallel to members_)
 };
 
 }  // namespace hibmpm

@@ -75,6 +75,12 @@ TriangleBins::Closest TriangleBins::closest(const Vec3& p, double radius) const 
   return closest_within(p, radius);
 }
 
+TriangleBins::Closest TriangleBins::closest_anywhere(const Vec3& p) const {
+  // Every triangle lies within the bounds' diagonal of their nearest point to p.
+  const double reach = (bounds_.hi - bounds_.lo).norm() + (p - p.cwiseMax(bounds_.lo).cwiseMin(bounds_.hi)).norm();
+  return closest(p, 2.0 * reach + 1e-300);
+}
+
 TriangleBins::Closest TriangleBins::closest_within(const Vec3& p, double radius) const {
   Closest best;
   double best2 = radius * radius;

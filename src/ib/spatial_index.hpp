@@ -38,6 +38,8 @@ class TriangleBins {
   };
   /// The closest surface point to p if it is nearer than `radius` (exact point-triangle distances).
   Closest closest(const Vec3& p, double radius) const;
+  /// The closest surface point to p, however far (empty surface: no triangle).
+  Closest closest_anywhere(const Vec3& p) const;
 
   /// Crossings of the ray from p along sign * e_axis with the surface: 0/1 parity, or -1 when
   /// the ray is degenerate (grazes an edge/vertex, or p lies on the surface).

@@ -375,7 +375,7 @@ CaseConfig build_case_config(const CaseFile& f) {
   c.coupling = {f.string("coupling.scheme"),     f.number("coupling.tolerance"),
                 f.number("coupling.relaxation"), int(f.integer("coupling.max_iterations")),
                 f.boolean("coupling.aitken"),    f.boolean("coupling.predictor"),
-                f.number("coupling.wall_gap")};
+                f.number("coupling.wall_gap"),   f.string("coupling.membrane_load")};
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     if (c.time.steady && c.bodies[b].moving())
       ck.fail(f.where(fmt::format("body[{}].model", b)),

@@ -78,6 +78,7 @@ struct CouplingConfig {
   int max_iterations = 20;
   bool aitken = true, predictor = true;
   double wall_gap = 3.0;  // grid spacings
+  std::string membrane_load = "balance";  // or "probes"
 };
 
 struct TimeConfig {

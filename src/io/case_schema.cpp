@@ -358,6 +358,11 @@ std::vector<KeySpec> build_keys() {
                            "the run (no contact model; the IB nodes facing the wall need about three spacings "
                            "of fluid for their probes)."),
                        0.0));
+  k.push_back(one_of(key("coupling.membrane_load", T::string, "-", "\"balance\"",
+                         "Vertex loads of a `membrane`: `balance`, the momentum the discrete fluid equations put "
+                         "into its IB nodes (the balance force, per vertex), or `probes`, the surface tractions of "
+                         "both sides (low on coarse grids; docs/fsi.md)."),
+                     {"balance", "probes"}));
 
   // [output]
   k.push_back(key("output.dir", T::string, "-", "\"\"", "Output folder; empty = `out/<case.name>/`."));
