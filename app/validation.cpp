@@ -11,8 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "util/atomic_file.hpp"
+#include "coupling/simulation.hpp"
 #include "grid/petsc.hpp"
+#include "util/atomic_file.hpp"
 #include "util/errors.hpp"
 #include "util/version.hpp"
 
@@ -112,6 +113,25 @@ int run_validation(const std::vector<std::string>& names, ValidationMode mode, c
                (out / "report.md").string(), failures);
   }
   return failures == 0 ? kExitOk : 1;
+}
+
+ShippedRun run_shipped_case(const ValidationContext& ctx, const std::string& case_file_name,
+                            const std::vector<std::string>& overrides) {
+  ShippedRun r;
+  r.dir = ctx.dir / "run";
+  RunOptions opt;
+  opt.case_file = (std::filesystem::path(HIBMPM_SOURCE_DIR) / "cases" / case_file_name).string();
+  opt.out_dir = r.dir.string();
+  opt.quiet = true;
+  opt.overrides = overrides;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    run_case(opt, ctx.comm);
+  } catch (const NumericalError& err) {
+    r.failure = err.what();
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,

@@ -4,12 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <vector>
 
-#include "coupling/simulation.hpp"
 #include "grid/petsc.hpp"
 #include "util/errors.hpp"
 #include "validation.hpp"
@@ -37,25 +35,12 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& u, d
 ValidationResult run_tencate(const ValidationContext& ctx, const Experiment& e) {
   ValidationResult r;
   const bool full = ctx.mode == ValidationMode::full;
-  const auto case_file = std::filesystem::path(HIBMPM_SOURCE_DIR) / "cases" / fmt::format("tencate_E{}.toml", e.number);
-  const auto run_dir = ctx.dir / "run";
-  RunOptions opt;
-  opt.case_file = case_file.string();
-  opt.out_dir = run_dir.string();
-  opt.quiet = true;
   // Full: the paper's uniform 1 mm grid. Quick: the shipped band grid coarsened to 2.3 mm (d/h 6.5) in the band.
-  opt.overrides =
+  const ShippedRun run = run_shipped_case(
+      ctx, fmt::format("tencate_E{}.toml", e.number),
       full ? std::vector<std::string>{"grid.nodes=[101,101,161]", "grid.stretch=[\"none\",\"none\",\"none\"]"}
-           : std::vector<std::string>{"grid.nodes=[33,33,69]", "body[0].triangles=1000"};
-  const auto t0 = std::chrono::steady_clock::now();
-  std::string failure;
-  try {
-    run_case(opt, ctx.comm);
-  } catch (const NumericalError& err) {
-    failure = err.what();
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto sim = read_csv_columns(run_dir / "series.csv", {"time", "sphere.vz", "coupling_iterations"});
+           : std::vector<std::string>{"grid.nodes=[33,33,69]", "body[0].triangles=1000"});
+  const auto sim = read_csv_columns(run.dir / "series.csv", {"time", "sphere.vz", "coupling_iterations"});
   const auto exp = read_csv_columns(
       shared_reference("tencate2002") / fmt::format("tencate2002_E{}_Re{}_exp_velocity.csv", e.number, e.re),
       {"t_s", "u_m_per_s"});
@@ -73,9 +58,9 @@ ValidationResult run_tencate(const ValidationContext& ctx, const Experiment& e) 
   double solves = 0.0;
   for (double v : sim[2]) solves += v;
   solves /= double(sim[2].size());
-  const std::string grid =
-      fmt::format("{}, {} steps, {:.2f} fluid solves per step, {:.0f} s wall",
-                  full ? "101x101x161 uniform (d/h 15)" : "33x33x69 band (2.3 mm: d/h 6.5)", t.size(), solves, wall);
+  const std::string grid = fmt::format("{}, {} steps, {:.2f} fluid solves per step, {:.0f} s wall",
+                                       full ? "101x101x161 uniform (d/h 15)" : "33x33x69 band (2.3 mm: d/h 6.5)",
+                                       t.size(), solves, run.wall_seconds);
   r.rows.push_back(
       {"terminal_rel_err", std::fabs(u_max_sim / u_max_exp - 1.0), 0.0, full ? 0.04 : 0.10, Sense::at_most, grid});
   r.rows.push_back({"rms_err", rms, 0.0, full ? 0.05 : 0.10, Sense::at_most, grid});
@@ -102,13 +87,14 @@ ValidationResult run_tencate(const ValidationContext& ctx, const Experiment& e) 
       "mm tank of silicone oil (cases/tencate_E{}.toml), rigid body strongly coupled to the fluid (Aitken), force "
       "from the discrete momentum balance, net weight (rho_s - rho_f) V g. terminal_rel_err compares the largest "
       "settling speed with the experiment's, rms_err is the RMS difference of u(t) at the experimental times "
-      "divided by the experimental maximum. Quick: the shipped band grid coarsened to 33x33x69 (2.3 mm in the band, d/h 6.5), bounds 10%. {}{}",
+      "divided by the experimental maximum. Quick: the shipped band grid coarsened to 33x33x69 (2.3 mm in the band, "
+      "d/h 6.5), bounds 10%. {}{}",
       e.number,
       covered < int(exp[0].size()) ? fmt::format("The run ended at t = {:.3f} s, before the record's end: the RMS "
                                                  "covers {} of {} points. ",
                                                  t.back(), covered, exp[0].size())
                                    : "",
-      failure.empty() ? "" : "The run stopped: " + failure);
+      run.failure.empty() ? "" : "The run stopped: " + run.failure);
   return r;
 }
 
