@@ -451,6 +451,31 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
 // A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
 // its net weight, with every strongly coupled step converged, and a resumed run continues bit
 // for bit (fluid, body state and force history); on two ranks it follows the same trajectory.
+// The shipped capsule on a coarse grid (d/h 5, 320 triangles): the membrane coupling runs
+// from the case file, the capsule starts to stretch, its volume holds, the surface output
+// reads back, and a run stopped at step 3 and resumed matches the uninterrupted one bit for bit.
+TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
+  const fs::path full = scratch() / "capsule_full", part = scratch() / "capsule_part";
+  fs::remove_all(full);
+  fs::remove_all(part);
+  const std::string c = shipped("capsule_G0.05.toml").string();
+  const std::string opts =
+      " --set grid.nodes=[20,16,15] --set body[0].triangles=320 --set output.field_every=3"
+      " --set output.checkpoint_every=3 --set solver.beta=2500.0";
+  Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto D = csv_column(full / "series.csv", "capsule.D");
+  const auto dV = csv_column(full / "series.csv", "capsule.volume_change");
+  ASSERT_EQ(D.size(), 6u);
+  for (std::size_t n = 2; n < D.size(); ++n) EXPECT_GT(D[n], D[n - 1]) << n;  // stretching
+  EXPECT_GT(D.back(), 0.03);  // 0.046 here, 0.041 on the shipped grid at gamma t = 0.3
+  for (double v : dV) EXPECT_LT(std::fabs(v), 1e-8);
+  EXPECT_EQ(read_back(full / "surfaces/capsule_000006.vtp", kSurfaceArrays), 0);
+  expect_resume_matches(c + opts, full, part);
+  for (const char* col : {"capsule.D", "capsule.interior_pressure", "capsule.fx"})
+    EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
+}
+
 TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRanks) {
   const fs::path full = scratch() / "settling_full", part = scratch() / "settling_part";
   fs::remove_all(full);
