@@ -55,7 +55,6 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
   std::vector<FreeMembrane> moved;
   moved.reserve(membranes_.size());
   pressure = pressure_;
-  volume_iterations_ = 0;
   std::size_t at = 0;
   for (std::size_t k = 0; k < membranes_.size(); ++k) {
     const FreeMembrane& base = membranes_[k];
@@ -73,14 +72,13 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
     double p0 = pressure[k];
     FreeMembrane m0 = run(p0);
     double e0 = volume_of(m0.solid) - base.volume;
-    int it = 1;
     if (std::abs(e0) > kVolumeTolerance * base.volume) {
       std::vector<Vec3> area(np, Vec3::Zero());
       add_pressure_forces(base.solid.points().x, base.solid.triangles(), 1.0, area);
       double slope = 0.0;
       for (std::size_t p = 0; p < np; ++p) slope += area[p].squaredNorm() * dt * dt / (2.0 * base.solid.points().m[p]);
       double p1 = p0 - e0 / slope;
-      for (; it < kVolumeIterations; ++it) {
+      for (int it = 1; it < kVolumeIterations; ++it) {
         FreeMembrane m1 = run(p1);
         const double e1 = volume_of(m1.solid) - base.volume;
         if (std::abs(e1) <= kVolumeTolerance * base.volume || e1 == e0) {
@@ -91,7 +89,6 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
         p0 = p1, e0 = e1, m0 = std::move(m1);
         p1 = p2;
       }
-      ++it;
     }
     if (!std::isfinite(p0) || !std::isfinite(volume_of(m0.solid)))
       throw NumericalError("membrane: the volume constraint did not converge (non-finite pressure or volume)");
@@ -100,7 +97,6 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
           "membrane: the surface folded over (a triangle turned against its neighbours); the coupling is "
           "unstable at this time step and membrane mass (docs/fsi.md, \"Membranes\")");
     pressure[k] = p0;
-    volume_iterations_ = std::max(volume_iterations_, it);
     moved.push_back(std::move(m0));
   }
   return moved;

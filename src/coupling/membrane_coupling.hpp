@@ -49,8 +49,6 @@ class MembraneCoupling {
   const FreeMembrane& membrane(int k) const { return membranes_.at(k); }
   /// The interior pressure Pi of membrane k's volume constraint at the last step.
   double volume_pressure(int k) const { return pressure_.at(k); }
-  /// Secant iterations of the volume constraint at the last step (largest over the membranes).
-  int volume_iterations() const { return volume_iterations_; }
   /// Restart support: Pi, point positions and velocities, then the loads of the last two steps.
   std::vector<double> save() const;
   bool restore(const std::vector<double>& data);
@@ -65,7 +63,6 @@ class MembraneCoupling {
   std::vector<FreeMembrane> membranes_, trial_;
   std::vector<double> pressure_, trial_pressure_;
   std::vector<double> load_, previous_;  // stacked vertex loads of the last step and the one before
-  int volume_iterations_ = 0;
   MembraneLoad load_source_;
   PartitionedStep step_;
 };
