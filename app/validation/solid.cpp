@@ -1,11 +1,13 @@
 // Validation of the solid module (issue 5) on the shared set-ups of src/solid/verification.cpp:
-// inflating_sphere (paper §5.1, Fig. 7), bar_vibration, free_body, rigid_vs_stiff.
+// inflating_sphere (paper §5.1, Fig. 7), bar_vibration, free_body, rigid_vs_stiff; and the same
+// sphere inflated through the coupled code, inflating_sphere_fsi (cases/inflating_sphere_fsi.toml).
 // The solid is replicated on every rank, so every rank computes and rank 0 writes.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "grid/petsc.hpp"
 #include "solid/verification.hpp"
@@ -36,6 +38,17 @@ void write_inflation_csv(const std::filesystem::path& path, const InflationRun& 
   std::ofstream csv(path);
   csv << "pressure,lambda\n";
   for (const auto& p : r.points) csv << fmt::format("{},{}\n", p.pressure * scale, p.lambda);
+}
+
+// The analytic p(lambda) up to lambda_max, scaled like the plotted points.
+void write_analytic_inflation_csv(const std::filesystem::path& path, const InflationSetup& setup, double lambda_max,
+                                  double scale) {
+  std::ofstream csv(path);
+  csv << "pressure,lambda\n";
+  for (int i = 0; i <= 200; ++i) {
+    const double l = 1.0 + (lambda_max - 1.0) * i / 200.0;
+    csv << fmt::format("{},{}\n", balloon_pressure(setup.law, setup.r0, l) * scale, l);
+  }
 }
 
 ValidationResult run_inflation(const ValidationContext& ctx) {
@@ -71,15 +84,7 @@ ValidationResult run_inflation(const ValidationContext& ctx) {
 
   if (is_root(ctx)) {
     const double scale = setup.r0 / setup.law.h0;  // plot p r0 / h0 like the analytic formula
-    {
-      std::ofstream csv(ctx.dir / "analytic.csv");
-      csv << "pressure,lambda\n";
-      const double lmax = lambdas.back() * 1.02;
-      for (int i = 0; i <= 200; ++i) {
-        const double l = 1.0 + (lmax - 1.0) * i / 200.0;
-        csv << fmt::format("{},{}\n", balloon_pressure(setup.law, setup.r0, l) * scale, l);
-      }
-    }
+    write_analytic_inflation_csv(ctx.dir / "analytic.csv", setup, lambdas.back() * 1.02, scale);
     std::vector<std::string> args = {(ctx.dir / "pressure_stretch.png").string(), (ctx.dir / "analytic.csv").string()};
     for (const auto& run : runs) {
       const auto path = ctx.dir / fmt::format("triangles_{}.csv", run.triangles);
@@ -104,6 +109,91 @@ ValidationResult run_inflation(const ValidationContext& ctx) {
       setup.r0, setup.law.h0, setup.law.c1, setup.law.c2, setup.damping, setup.vtol, runs[0].seconds, runs[1].seconds,
       runs[2].seconds, edge.seconds,
       all_converged ? "" : " Some pressure levels did not reach the velocity tolerance within the step cap.");
+  return r;
+}
+
+// ---- inflating_sphere_fsi --------------------------------------------------------------------
+
+// The stretch of the analytic curve at pressure p (bisection: p(lambda) rises monotonically for
+// C2 / C1 = 0.5 up to lambda = 3; NUMERICS §3.4).
+double analytic_stretch(const InflationSetup& setup, double p) {
+  double lo = 1.0, hi = 3.0;
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (balloon_pressure(setup.law, setup.r0, mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
+  const bool full = ctx.mode == ValidationMode::full;
+  // Quick: the shipped case (33^3 nodes on [-3, 3]^3, d/h 10.7 at rest, 17 at lambda 1.6). Full: to
+  // lambda 2 over 50 s, 49^3 nodes (d/h 16 at rest, 32 at the end), the pressures of the MPM row.
+  std::vector<double> lambdas;
+  std::vector<std::string> overrides;
+  if (full) {
+    for (int i = 1; i <= 20; ++i) lambdas.push_back(1.0 + 0.05 * i);
+    overrides = {"grid.nodes=[49,49,49]", "body[0].load.volume_stretch=2.0", "body[0].load.ramp_time=50.0",
+                 "time.end=56.0"};
+  } else {
+    lambdas = {1.1, 1.3, 1.6};
+  }
+  const InflationSetup setup;  // the law, r0 and h0 of cases/inflating_sphere_fsi.toml
+  const ShippedRun run = run_shipped_case(ctx, "inflating_sphere_fsi.toml", overrides);
+  const auto sim = read_csv_columns(run.dir / "series.csv",
+                                    {"time", "balloon.stretch", "balloon.pressure_jump", "balloon.volume_change",
+                                     "balloon.D", "pseudo_iterations"});
+  // At each target stretch, the jump interpolated between the two rows around it (the ramp is
+  // quasi-static: the membrane's inertia and the fluid's viscous stresses are part of the jump).
+  double err = 0.0, perr = 0.0, drift = 0.0, asphericity = 0.0;
+  int found = 0;
+  for (double l : lambdas)
+    for (std::size_t n = 1; n < sim[0].size(); ++n)
+      if (sim[1][n - 1] < l && sim[1][n] >= l) {
+        const double w = (l - sim[1][n - 1]) / (sim[1][n] - sim[1][n - 1]);
+        const double p = (1.0 - w) * sim[2][n - 1] + w * sim[2][n];
+        err = std::max(err, std::fabs(l / analytic_stretch(setup, p) - 1.0));
+        perr = std::max(perr, std::fabs(p / balloon_pressure(setup.law, setup.r0, l) - 1.0));
+        ++found;
+        break;
+      }
+  for (std::size_t n = 0; n < sim[0].size(); ++n) {
+    drift = std::max(drift, std::fabs(sim[3][n]));
+    asphericity = std::max(asphericity, std::fabs(sim[4][n]));
+  }
+  if (found < int(lambdas.size())) err = perr = std::numeric_limits<double>::infinity();  // the ramp fell short
+  ValidationResult r;
+  const std::string grid =
+      fmt::format("{} nodes, 3920 triangles, {} pressures, {} steps, {:.0f} s wall", full ? "49^3" : "33^3",
+                  lambdas.size(), sim[0].size(), run.wall_seconds);
+  r.rows.push_back({"err_fine", err, 0.0, 0.02, Sense::at_most, grid});
+  r.rows.push_back({"pressure_err", perr, 0.0, std::nullopt, Sense::at_most, grid});
+  r.rows.push_back({"max_D", asphericity, 0.0, std::nullopt, Sense::at_most, grid + ", Taylor D in the xy plane"});
+  r.rows.push_back({"volume_drift", drift, 0.0, std::nullopt, Sense::at_most, grid});
+  if (is_root(ctx)) {
+    const double scale = setup.r0 / setup.law.h0;
+    write_analytic_inflation_csv(ctx.dir / "analytic.csv", setup, lambdas.back() * 1.02, scale);
+    const auto path = ctx.dir / "coupled.csv";
+    {
+      std::ofstream csv(path);
+      csv << "pressure,lambda\n";
+      for (std::size_t n = 0; n < sim[0].size(); ++n) csv << fmt::format("{},{}\n", sim[2][n] * scale, sim[1][n]);
+    }
+    if (run_plot_script("plot_inflation.py", {(ctx.dir / "pressure_stretch.png").string(),
+                                              (ctx.dir / "analytic.csv").string(),
+                                              fmt::format("coupled, 3920 triangles={}", path.string())}))
+      r.plots.push_back("pressure_stretch.png");
+  }
+  r.notes = fmt::format(
+      "The Mooney-Rivlin sphere of inflating_sphere (r0 = {}, h0 = {}, C1 = {}, C2 = {}) with fluid inside and "
+      "outside (rho = 1, mu = 0.01, open faces), two-sided IB, MPM membrane loaded by the fluid's momentum "
+      "exchange, explicit coupling. The fluid inside is pumped in uniformly: the enclosed volume follows "
+      "lambda(t)^3 V0, lambda ramped linearly (dr/dt = 0.02 m/s), and the pressure jump the membrane carries "
+      "(the volume constraint's interior pressure plus the fluid loads' uniform part) is read where the mean "
+      "vertex radius reaches each target stretch. err_fine = max |lambda / lambda_exact(p) - 1| with lambda_exact "
+      "from the analytic curve at the measured jump, as the MPM row's err_fine; pressure_err = max |p / p(lambda) - "
+      "1|. max_D: the largest Taylor deformation in the xy plane over the run (0 for a sphere). {}",
+      setup.r0, setup.law.h0, setup.law.c1, setup.law.c2, run.failure.empty() ? "" : "The run stopped: " + run.failure);
   return r;
 }
 
@@ -207,6 +297,11 @@ ValidationResult run_rigid_vs_stiff(const ValidationContext& ctx) {
 const bool registered_inflation = register_validation(
     {"inflating_sphere", "Thin Mooney-Rivlin sphere under internal pressure against the analytic curve (paper §5.1, "
                          "Fig. 7).", run_inflation});
+const bool registered_inflation_fsi = register_validation(
+    {"inflating_sphere_fsi",
+     "The Mooney-Rivlin sphere of inflating_sphere inflated through the coupled code: fluid pumped into it, fluid "
+     "outside, pressure against the analytic curve.",
+     run_inflation_fsi});
 const bool registered_bar = register_validation(
     {"bar_vibration", "Axial first-mode vibration of a free-free elastic bar (MPM): period and energy drift.", run_bar});
 const bool registered_free_body = register_validation(

@@ -76,6 +76,19 @@ CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domai
   const double end = c.time.steady ? 0.0 : c.time.end;
   const long long steps = c.time.steady ? 0 : std::llround(c.time.end / c.time.dt);
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
+    if (const double s = c.bodies[b].volume_stretch; s > 1.0) {  // the inflated membrane must fit, too
+      SurfaceMesh inflated = out.surfaces[b].mesh;
+      Vec3 mean = Vec3::Zero();
+      for (const Vec3& x : inflated.vertices) mean += x;
+      mean /= double(inflated.vertices.size());
+      for (Vec3& x : inflated.vertices) x = mean + s * (x - mean);
+      try {
+        check_inside_domain(inflated, out.surfaces[b].source, domain);
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}inflated by its load.volume_stretch = {:g}: {}; enlarge the domain",
+                                     f.where(fmt::format("body[{}].load.volume_stretch", b)), s, e.what()));
+      }
+    }
     if (c.bodies[b].model == "rigid") {
       // Its motion is unknown: the settling velocity scale sqrt(|g| d |rho_s / rho_f - 1|).
       const double ratio = c.bodies[b].density / c.fluid.density;
@@ -120,6 +133,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
     deformation_normal_.push_back(c.bodies[b].deformation_normal);
     SurfaceMesh m = bodies.surfaces[b].mesh;
     for (Vec3& x : m.vertices) x /= s.length;
+    mean_radius_.push_back(mean_vertex_radius(m.vertices));
     const Aabb box = bounding_box(m.vertices);
     near.add(box.lo), near.add(box.hi);
     if (c.bodies[b].model == "rigid") free.push_back(free_body(c.bodies[b], int(b), m, c.fluid.density));
@@ -182,7 +196,8 @@ FreeMembrane FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceM
   MembraneLaw law = MembraneMooneyRivlin{b.c1 * b.thickness / stress, b.c2 * b.thickness / stress, 1.0};
   if (b.law == "neo_hookean") law = MembraneNeoHookean{b.surface_modulus / stress};
   const MembraneModel model = b.membrane_model == "edge" ? MembraneModel::Edges : MembraneModel::Triangles;
-  FreeMembrane f{index, MpmSolver(m, law, b.density * b.thickness / (fluid_density * L), model, prm), 0.0};
+  FreeMembrane f{index, MpmSolver(m, law, b.density * b.thickness / (fluid_density * L), model, prm), 0.0,
+                 b.volume_stretch, b.ramp_time / scale_.time()};
   for (Vec3& v : f.solid.points().v) v = b.velocity / scale_.velocity;
   return f;
 }
@@ -262,6 +277,7 @@ void FlowBodies::restore(const std::vector<double>& data, const fs::path& file) 
 
 void FlowBodies::sample(const FluidSolver& solver) {
   if (!bodies_) return;
+  sample_time_ = solver.time();
   balance_ = bodies_->momentum_wrenches(solver);
   traction_.clear();
   for (int b = 0; b < count(); ++b) traction_.push_back(bodies_->traction(solver, b));
@@ -275,7 +291,8 @@ std::vector<std::string> FlowBodies::columns() const {
       c.push_back(fmt::format("{}.{}", n, q));
   for (std::size_t b = 0; b < names_.size(); ++b)
     if (membrane_of_[b] >= 0)
-      for (const char* q : {"D", "angle_deg", "a1", "a2", "a3", "volume_change", "interior_pressure"})
+      for (const char* q :
+           {"D", "angle_deg", "a1", "a2", "a3", "volume_change", "stretch", "interior_pressure", "pressure_jump"})
         c.push_back(fmt::format("{}.{}", names_[b], q));
   if (coupled()) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
   return c;
@@ -297,10 +314,15 @@ void FlowBodies::append_values(std::vector<double>& row) const {
   for (int b = 0; b < count(); ++b) {
     if (membrane_of_[b] < 0) continue;
     const FreeMembrane& m = membranes_->membrane(membrane_of_[b]);
-    const ShapeMeasures sh = shape_measures(bodies_->surfaces()[b], deformation_normal_[b]);
+    const int k = membrane_of_[b];
+    const SurfaceMesh& now = bodies_->surfaces()[b];
+    const ShapeMeasures sh = shape_measures(now, deformation_normal_[b]);
     row.insert(row.end(), {sh.taylor, sh.inclination * 180.0 / M_PI, sh.semi_axes[0] * scale_.length,
-                           sh.semi_axes[1] * scale_.length, sh.semi_axes[2] * scale_.length, sh.volume / m.volume - 1.0,
-                           membranes_->volume_pressure(membrane_of_[b]) * scale_.pressure()});
+                           sh.semi_axes[1] * scale_.length, sh.semi_axes[2] * scale_.length,
+                           sh.volume / m.target_volume(sample_time_) - 1.0,
+                           mean_vertex_radius(now.vertices) / mean_radius_[b],
+                           membranes_->volume_pressure(k) * scale_.pressure(),
+                           membranes_->pressure_jump(k) * scale_.pressure()});
   }
   if (coupled()) row.insert(row.end(), {double(last_coupling_.iterations), last_coupling_.interface_change});
 }

@@ -90,6 +90,7 @@ class FlowBodies {
   std::unique_ptr<MembraneCoupling> membranes_;
   std::vector<int> membrane_of_;         // per body: its index in membranes_, -1 if none
   std::vector<int> deformation_normal_;  // per body: the normal axis of the plane of D
+  std::vector<double> mean_radius_;      // per body: mean vertex distance from the centroid at t = 0
   CouplingReport last_coupling_;
   long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;
   Aabb domain_;        // of the grid nodes (reference units): a rigid body must stay inside
@@ -98,6 +99,7 @@ class FlowBodies {
   std::string stop_reason_;
   std::vector<SurfaceTraction> traction_;
   std::vector<Wrench> balance_;  // momentum balance
+  double sample_time_ = 0.0;     // of the last sample (reference units)
   bool moving_ = false, flux_correction_ = false;
   bool root_ = false;
   double update_seconds_ = 0.0;

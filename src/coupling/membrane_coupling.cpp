@@ -1,5 +1,6 @@
 #include "coupling/membrane_coupling.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,6 +34,11 @@ bool folded(const std::vector<Vec3>& x, const std::vector<Tri>& tris) {
 }
 }  // namespace
 
+double FreeMembrane::target_volume(double t) const {
+  const double s = ramp_time > 0.0 ? 1.0 + (stretch - 1.0) * std::min(1.0, t / ramp_time) : stretch;
+  return volume * s * s * s;
+}
+
 MembraneCoupling::MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane> membranes, const CouplingOptions& opt,
                                    MembraneLoad load)
     : ib_(ib), membranes_(std::move(membranes)), pressure_(membranes_.size(), 0.0), load_source_(load), step_(opt) {
@@ -50,7 +56,7 @@ MembraneCoupling::MembraneCoupling(ImmersedBodies& ib, std::vector<FreeMembrane>
 // The volume V(Pi) of the moved surface is monotonic in Pi: secant iterations from the last
 // step's Pi, the first increment from the linear response of the lumped vertex masses
 // (dV/dPi = sum |a_v|^2 dt^2 / (2 m_v), a_v the vertex's area vector).
-std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w, double dt,
+std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w, double t, double dt,
                                                     std::vector<double>& pressure) {
   std::vector<FreeMembrane> moved;
   moved.reserve(membranes_.size());
@@ -69,10 +75,11 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
       m.solid.advance(dt);
       return m;
     };
+    const double target = base.target_volume(t + dt);
     double p0 = pressure[k];
     FreeMembrane m0 = run(p0);
-    double e0 = volume_of(m0.solid) - base.volume;
-    if (std::abs(e0) > kVolumeTolerance * base.volume) {
+    double e0 = volume_of(m0.solid) - target;
+    if (std::abs(e0) > kVolumeTolerance * target) {
       std::vector<Vec3> area(np, Vec3::Zero());
       add_pressure_forces(base.solid.points().x, base.solid.triangles(), 1.0, area);
       double slope = 0.0;
@@ -80,8 +87,8 @@ std::vector<FreeMembrane> MembraneCoupling::advance(const std::vector<double>& w
       double p1 = p0 - e0 / slope;
       for (int it = 1; it < kVolumeIterations; ++it) {
         FreeMembrane m1 = run(p1);
-        const double e1 = volume_of(m1.solid) - base.volume;
-        if (std::abs(e1) <= kVolumeTolerance * base.volume || e1 == e0) {
+        const double e1 = volume_of(m1.solid) - target;
+        if (std::abs(e1) <= kVolumeTolerance * target || e1 == e0) {
           m0 = std::move(m1), p0 = p1;
           break;
         }
@@ -147,9 +154,13 @@ CouplingReport MembraneCoupling::step(FluidSolver& solver, double dt) {
   const std::vector<double> level_n = save();
   try {
     const std::vector<double> w_n = load_;
+    const double t = solver.time();
+    double growth = 0.0;
+    for (const FreeMembrane& m : membranes_) growth += (m.target_volume(t + dt) - m.target_volume(t)) / dt;
+    solver.params().ib_volume_growth = growth;
     PartitionedStep::Structure s;
     s.trial = [&](const std::vector<double>& w, double h) {
-      trial_ = advance(w, h, trial_pressure_);
+      trial_ = advance(w, t, h, trial_pressure_);
       place(trial_, h);
     };
     s.load = [&](const FluidSolver& f) { return fluid_loads(f); };
@@ -173,6 +184,20 @@ CouplingReport MembraneCoupling::step(FluidSolver& solver, double dt) {
     restore(level_n);
     throw;
   }
+}
+
+double MembraneCoupling::pressure_jump(int k) const {
+  const FreeMembrane& m = membranes_.at(k);
+  std::vector<Vec3> area(m.solid.points().size(), Vec3::Zero());
+  add_pressure_forces(m.solid.points().x, m.solid.triangles(), 1.0, area);
+  std::size_t at = 0;
+  for (int j = 0; j < k; ++j) at += 3 * membranes_[j].solid.points().size();
+  double fa = 0.0, aa = 0.0;
+  for (std::size_t v = 0; v < area.size(); ++v) {
+    fa += Vec3(load_[at + 3 * v], load_[at + 3 * v + 1], load_[at + 3 * v + 2]).dot(area[v]);
+    aa += area[v].squaredNorm();
+  }
+  return pressure_.at(k) + fa / aa;
 }
 
 std::vector<double> MembraneCoupling::save() const {

@@ -32,7 +32,13 @@ enum class MembraneLoad {
 struct FreeMembrane {
   int ib_index = 0;
   MpmSolver solid;
-  double volume = 0.0;  // the enclosed volume the interior keeps (set from the surface if 0)
+  double volume = 0.0;  // the enclosed volume at t = 0 (set from the surface if 0)
+  /// Inflation: the enclosed volume grows to stretch^3 times its initial value, the stretch
+  /// ramped linearly over ramp_time (reference units). The fluid inside is pumped in uniformly
+  /// (its region's mass balance, fluid/residual.hpp, takes the growth as a uniform source).
+  double stretch = 1.0, ramp_time = 0.0;
+  /// The enclosed volume the interior holds at time t.
+  double target_volume(double t) const;
 };
 
 class MembraneCoupling {
@@ -49,13 +55,16 @@ class MembraneCoupling {
   const FreeMembrane& membrane(int k) const { return membranes_.at(k); }
   /// The interior pressure Pi of membrane k's volume constraint at the last step.
   double volume_pressure(int k) const { return pressure_.at(k); }
+  /// The pressure jump (inside minus outside) membrane k carries: Pi plus the uniform-pressure
+  /// part of the fluid's vertex loads (their least-squares fit p a_v, a_v the vertex area vectors).
+  double pressure_jump(int k) const;
   /// Restart support: Pi, point positions and velocities, then the loads of the last two steps.
   std::vector<double> save() const;
   bool restore(const std::vector<double>& data);
 
  private:
-  /// The membranes moved from level n over dt under the stacked vertex loads w.
-  std::vector<FreeMembrane> advance(const std::vector<double>& w, double dt, std::vector<double>& pressure);
+  /// The membranes moved from t to t + dt under the stacked vertex loads w.
+  std::vector<FreeMembrane> advance(const std::vector<double>& w, double t, double dt, std::vector<double>& pressure);
   void place(const std::vector<FreeMembrane>& moved, double dt);
   std::vector<double> fluid_loads(const FluidSolver& solver);
 

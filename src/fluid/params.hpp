@@ -10,7 +10,8 @@ struct FluidParams {
   double reynolds = 100.0;                 // Re
   double beta = 1.0;                       // artificial compressibility, Chorin form Gamma = diag(1/beta,1,1,1) (§1.1 item 2)
   Vec3 body_force{0.0, 0.0, 0.0};          // f (gravity or driving force) in the momentum equations (§1.1 item 5)
-  bool ib_volume_flux_correction = false;  // §2.10: zero net volume flux through the fluid/IB faces (rigid bodies)
+  bool ib_volume_flux_correction = false;  // §2.10: net volume flux through the fluid/IB faces held at its target:
+  double ib_volume_growth = 0.0;           // the rate the bodies' enclosed volumes grow (0 for rigid bodies)
 
   // JST scalar fourth-difference dissipation (§1.5.1)
   double eps4_continuity = 1.0 / 32.0;     // epsilon^(4) in continuity (removes the checkerboard)

@@ -401,7 +401,8 @@ double correct_ib_volume_flux(const Metrics& m, const IbFaceList& list, const Fl
   }
   MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, q.p.grid().comm());
   if (!(sum[1] > 0.0)) return 0.0;
-  const double per_area = prm.beta * sum[0] / sum[1];
+  // Phi is the outflow of the fluid nodes into the IB: a growing body's volume comes out of it.
+  const double per_area = prm.beta * (sum[0] + prm.ib_volume_growth) / sum[1];
   double* __restrict rp = r.p.data();
   for (const IbFaceList::Face& f : list.faces) rp[f.fluid] -= per_area * f.area;
   return sum[0];

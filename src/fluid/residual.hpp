@@ -79,8 +79,9 @@ struct IbFaceList {
 
 /// NUMERICS §2.10: the IB velocities are interpolated, so the volume flux through the faces
 /// between fluid and IB nodes does not sum to zero. The net outflow Phi over their total area A
-/// is taken off every such face: R_p -= beta (Phi / A) |S_f| at its fluid node. A rigid body
-/// displaces no net volume through a closed surface enclosing it, so the target is zero; without
+/// is taken off every such face: R_p -= beta ((Phi - Phi_0) / A) |S_f| at its fluid node. A rigid body
+/// displaces no net volume through a closed surface enclosing it, so the target Phi_0 is zero, and
+/// -params.ib_volume_growth for bodies whose enclosed volume grows (inflating membranes); without
 /// it the net source changes whenever a moving body changes its IB nodes, and at small physical
 /// steps the pressure answers with a jump of order (source / dt): spurious force oscillations.
 /// `faces` must be built from the current flags. Returns Phi before the correction. Collective.

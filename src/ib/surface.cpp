@@ -236,6 +236,15 @@ double enclosed_volume(const std::vector<Vec3>& x, const std::vector<Tri>& tris)
   return v;
 }
 
+double mean_vertex_radius(const std::vector<Vec3>& x) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : x) c += p;
+  c /= double(x.size());
+  double r = 0.0;
+  for (const Vec3& p : x) r += (p - c).norm();
+  return r / double(x.size());
+}
+
 double winding_number(const std::vector<Vec3>& x, const std::vector<Tri>& tris, const Vec3& p) {
   // Van Oosterom & Strackee solid angle of each triangle seen from p.
   double w = 0.0;

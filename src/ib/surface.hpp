@@ -56,6 +56,9 @@ double triangle_area(const std::vector<Vec3>& x, const Tri& t);
 double surface_area(const std::vector<Vec3>& x, const std::vector<Tri>& tris);
 /// Enclosed volume (divergence theorem; positive for outward orientation).
 double enclosed_volume(const std::vector<Vec3>& x, const std::vector<Tri>& tris);
+/// Mean distance of the vertices from their mean (a sphere's radius; a membrane's mean stretch
+/// against its value at rest).
+double mean_vertex_radius(const std::vector<Vec3>& x);
 /// Generalised winding number (sum of signed solid angles / 4 pi): 1 inside, 0 outside.
 double winding_number(const std::vector<Vec3>& x, const std::vector<Tri>& tris, const Vec3& p);
 

@@ -120,6 +120,7 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     b.subcycling = f.boolean(at + ".mpm.subcycling");
     b.pressure = f.number(at + ".load.pressure");
     b.ramp_time = f.number(at + ".load.ramp_time");
+    b.volume_stretch = f.number(at + ".load.volume_stretch");
     for (std::size_t j = 0; j < i; ++j)
       if (c.bodies[j].name == b.name)
         ck.fail(f.where(at + ".name"), fmt::format("'{}.name' = \"{}\" is already used by body[{}]", at, b.name, j));
@@ -142,6 +143,20 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
         ck.fail(
             f.where(at + ".two_sided"),
             fmt::format("'{}' is a membrane in a flow: it has fluid on both sides; set '{}.two_sided' = true", at, at));
+      if (b.pressure != 0.0)
+        ck.fail(f.where(at + ".load.pressure"),
+                fmt::format("'{}.load.pressure': in a flow the pressure inside a body follows from the fluid (the "
+                            "fluid inside a membrane is incompressible); inflate a membrane with "
+                            "'{}.load.volume_stretch'",
+                            at, at));
+      if (b.volume_stretch != 1.0 && b.model != "membrane")
+        ck.fail(f.where(at + ".load.volume_stretch"),
+                fmt::format("'{}.load.volume_stretch' inflates a membrane; '{}' is \"{}\"", at, at, b.model));
+      if (b.volume_stretch != 1.0 && !(b.ramp_time > 0.0))
+        ck.fail(f.where(at + ".load.ramp_time"),
+                fmt::format("'{}.load.volume_stretch' needs '{}.load.ramp_time' > 0: the fluid inside is pumped in "
+                            "over that time",
+                            at, at));
       if (b.model == "rigid" && !(b.density > 0.0))
         ck.fail(f.where(at + ".density"),
                 fmt::format("'{}.density' must be positive for a rigid body (its mass and inertia)", at));
@@ -172,6 +187,11 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
         ck.fail(f.where(at + ".shape"), fmt::format("'{}.shape' = \"{}\": a solid-only run supports \"sphere\" so "
                                                     "far",
                                                     at, b.shape));
+      if (b.volume_stretch != 1.0)
+        ck.fail(f.where(at + ".load.volume_stretch"),
+                fmt::format("'{}.load.volume_stretch' inflates a membrane in a flow by pumping fluid into it; a "
+                            "solid-only run is inflated by '{}.load.pressure'",
+                            at, at));
     }
     if (b.model == "membrane") {
       if (!(b.density > 0.0))

@@ -332,8 +332,13 @@ std::vector<KeySpec> build_keys() {
   k.push_back(key("body[].load.pressure", T::number, "Pa", "0.0",
                   "Internal pressure on the surface (inflation), reached at `ramp_time`."));
   k.push_back(at_least(key("body[].load.ramp_time", T::number, "s", "0.0",
-                           "Linear ramp of the internal pressure from 0; 0 = applied at once."),
+                           "Linear ramp of the internal pressure from 0, or of the stretch of `volume_stretch` from 1; "
+                           "0 = applied at once."),
                        0.0));
+  k.push_back(positive(key("body[].load.volume_stretch", T::number, "-", "1.0",
+                           "A membrane in a flow: its enclosed volume grows to `volume_stretch`^3 times the initial "
+                           "one over `ramp_time`, the fluid inside pumped in uniformly; the interior pressure follows "
+                           "(series `pressure_jump`).")));
 
   // [coupling]
   k.push_back(one_of(key("coupling.scheme", T::string, "-", "\"strong\"",

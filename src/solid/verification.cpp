@@ -13,12 +13,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double mean_radius(const std::vector<Vec3>& x, const Vec3& centre) {
-  double r = 0;
-  for (const Vec3& p : x) r += (p - centre).norm();
-  return r / double(x.size());
-}
-
 double max_speed(const MaterialPoints& p) {
   double v = 0;
   for (const Vec3& u : p.v) v = std::max(v, u.norm());
@@ -55,7 +49,7 @@ InflationRun inflate_sphere(int frequency, MembraneModel model, const std::vecto
   prm.local_damping = su.damping;
   MpmSolver solver(mesh, su.law, su.areal_density, model, prm);
   const double V0 = enclosed_volume(mesh.vertices, mesh.triangles);
-  const double r0 = mean_radius(mesh.vertices, Vec3::Zero());
+  const double r0 = mean_vertex_radius(mesh.vertices);
   const double cm = std::sqrt(su.law.area_modulus() / su.areal_density);
   InflationRun run;
   run.triangles = int(mesh.triangles.size());
@@ -63,7 +57,7 @@ InflationRun inflate_sphere(int frequency, MembraneModel model, const std::vecto
     const double p = balloon_pressure(su.law, su.r0, l);
     const auto [steps, ok] = relax(solver, p, su.vtol * cm, su.max_steps);
     const double lv = std::cbrt(enclosed_volume(solver.points().x, mesh.triangles) / V0);
-    run.points.push_back({p, l, mean_radius(solver.points().x, Vec3::Zero()) / r0, lv, steps, ok});
+    run.points.push_back({p, l, mean_vertex_radius(solver.points().x) / r0, lv, steps, ok});
   }
   run.seconds = seconds_since(t0);
   return run;
