@@ -128,12 +128,13 @@ double analytic_stretch(const InflationSetup& setup, double p) {
 ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
   const bool full = ctx.mode == ValidationMode::full;
   // Quick: the shipped case (33^3 nodes on [-3, 3]^3, d/h 10.7 at rest, 17 at lambda 1.6). Full: to
-  // lambda 2 over 50 s, 49^3 nodes (d/h 16 at rest, 32 at the end), the pressures of the MPM row.
+  // lambda 2.05 over 52.5 s, 49^3 nodes (d/h 16 at rest, 32 at the end), the pressures of the MPM
+  // row. The targets stay inside the ramp: its end stops the membrane with a jolt.
   std::vector<double> lambdas;
   std::vector<std::string> overrides;
   if (full) {
     for (int i = 1; i <= 20; ++i) lambdas.push_back(1.0 + 0.05 * i);
-    overrides = {"grid.nodes=[49,49,49]", "body[0].load.volume_stretch=2.0", "body[0].load.ramp_time=50.0",
+    overrides = {"grid.nodes=[49,49,49]", "body[0].load.volume_stretch=2.05", "body[0].load.ramp_time=52.5",
                  "time.end=56.0"};
   } else {
     lambdas = {1.1, 1.3, 1.6};

@@ -612,6 +612,7 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
   }
   const std::string sphere = shipped("sphere_flow.toml").string(), moving = shipped("oscillating_sphere.toml").string();
   const std::string torus = shipped("torus_flow.toml").string();
+  const std::string inflating_fsi = shipped("inflating_sphere_fsi.toml").string();
   const struct {
     std::string args, expect;
   } cases[] = {
@@ -623,6 +624,12 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
       {sphere + " --set body[0].model=\"mpm_solid\"", "volumetric MPM coupling"},
       {sphere + " --set body[0].model=\"membrane\" --set body[0].density=1000.0", "set 'body[0].two_sided' = true"},
       {sphere + " --set body[0].model=\"membrane\" --set body[0].two_sided=true", "body[0].density"},
+      {sphere + " --set body[0].load.pressure=10.0", "body[0].load.volume_stretch"},
+      {sphere + " --set body[0].load.volume_stretch=1.2 --set body[0].load.ramp_time=1.0", "inflates a membrane"},
+      {inflating_fsi + " --set body[0].load.ramp_time=0.0", "body[0].load.ramp_time"},
+      {inflating_fsi + " --set body[0].load.volume_stretch=3.2", "enlarge the domain"},
+      {shipped("inflating_sphere.toml").string() + " --set body[0].load.volume_stretch=1.2",
+       "solid-only run is inflated by"},
       {sphere + " --set fluid.initial=\"wall_shear\"", "fluid.initial"},
       {sphere + " --set body[0].velocity=[0.01,0.0,0.0]", "use model = \"prescribed\""},
       {sphere + " --set body[0].model=\"prescribed\" --set body[0].velocity=[0.01,0.0,0.0]", "time.steady"},
