@@ -132,10 +132,11 @@ ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
   // row. The targets stay inside the ramp: its end stops the membrane with a jolt.
   std::vector<double> lambdas;
   std::vector<std::string> overrides;
+  const double ramp = full ? 52.5 : 32.5;  // s, at dr/dt = 0.02 m/s
   if (full) {
     for (int i = 1; i <= 20; ++i) lambdas.push_back(1.0 + 0.05 * i);
-    overrides = {"grid.nodes=[49,49,49]", "body[0].load.volume_stretch=2.05", "body[0].load.ramp_time=52.5",
-                 "time.end=56.0"};
+    overrides = {"grid.nodes=[49,49,49]", "body[0].load.volume_stretch=2.05",
+                 fmt::format("body[0].load.ramp_time={}", ramp), "time.end=56.0"};
   } else {
     lambdas = {1.1, 1.3, 1.6};
   }
@@ -178,11 +179,14 @@ ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
     {
       std::ofstream csv(path);
       csv << "pressure,lambda\n";
-      for (std::size_t n = 0; n < sim[0].size(); ++n) csv << fmt::format("{},{}\n", sim[2][n] * scale, sim[1][n]);
+      // The ramp without its first 2 s, where the membrane's artificial mass rings from the
+      // impulsive start (jumps of +-4 Pa: m dr/dt / dt), and without the hold after it.
+      for (std::size_t n = 0; n < sim[0].size(); ++n)
+        if (sim[0][n] >= 2.0 && sim[0][n] <= ramp) csv << fmt::format("{},{}\n", sim[2][n] * scale, sim[1][n]);
     }
-    if (run_plot_script("plot_inflation.py", {(ctx.dir / "pressure_stretch.png").string(),
-                                              (ctx.dir / "analytic.csv").string(),
-                                              fmt::format("coupled, 3920 triangles={}", path.string())}))
+    if (run_plot_script("plot_inflation.py",
+                        {(ctx.dir / "pressure_stretch.png").string(), (ctx.dir / "analytic.csv").string(),
+                         fmt::format("coupled, 3920 triangles, t = 2 s to the end of the ramp={}", path.string())}))
       r.plots.push_back("pressure_stretch.png");
   }
   r.notes = fmt::format(

@@ -165,6 +165,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.max_iterations = c.coupling.max_iterations;
   copt.initial_relaxation = c.coupling.relaxation;
   copt.aitken = c.coupling.aitken;
+  copt.quasi_newton = c.coupling.quasi_newton;
   copt.predictor = c.coupling.predictor;
   if (!membranes.empty()) {
     membranes_ = std::make_unique<MembraneCoupling>(

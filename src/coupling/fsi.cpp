@@ -27,7 +27,8 @@ struct PartitionedStep::SavedLevels {
   FlowState n, nm1, guess;
 };
 
-PartitionedStep::PartitionedStep(const CouplingOptions& opt) : opt_(opt), aitken_(opt.initial_relaxation, opt.aitken) {
+PartitionedStep::PartitionedStep(const CouplingOptions& opt)
+    : opt_(opt), aitken_(opt.initial_relaxation, opt.aitken), quasi_newton_(opt.initial_relaxation) {
   if (!(opt_.tolerance > 0.0) || opt_.max_iterations < 1)
     throw std::invalid_argument("PartitionedStep: tolerance > 0 and max_iterations >= 1 needed");
 }
@@ -68,6 +69,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
   const int steps0 = solver.step_count();
   const bool extrapolate = solver.params().extrapolate_guess;
   aitken_.restart();
+  quasi_newton_.restart();
   for (int k = 0; k < opt_.max_iterations; ++k) {
     s.trial(w, dt);
     if (k == 0) {
@@ -96,6 +98,10 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     if (k + 1 == opt_.max_iterations) {
       rep.converged = false;
       break;
+    }
+    if (opt_.quasi_newton) {
+      w = quasi_newton_.next(w, w_new);
+      continue;
     }
     const double omega = aitken_.factor(r);
     for (std::size_t i = 0; i < w.size(); ++i) w[i] += omega * r[i];

@@ -19,6 +19,7 @@
 #include <memory>
 #include <vector>
 
+#include "coupling/interface_quasi_newton.hpp"
 #include "fluid/solver.hpp"
 #include "ib/immersed_bodies.hpp"
 #include "solid/rigid_body.hpp"
@@ -35,6 +36,9 @@ struct CouplingOptions {
   int max_iterations = 30;
   double initial_relaxation = 0.5;  // omega_0 of Aitken's sequence, every step
   bool aitken = true;               // false: the constant factor initial_relaxation
+  /// IQN-ILS (coupling/interface_quasi_newton.hpp) instead of Aitken after the first relaxed
+  /// sub-iteration.
+  bool quasi_newton = false;
   /// First guess of a step's wrench: 2 W^n - W^{n-1} (true) or W^n.
   bool predictor = true;
 };
@@ -65,7 +69,7 @@ struct CouplingReport {
 
 /// One coupled physical step on the stacked interface load W of any structure (rigid bodies'
 /// wrenches, membranes' vertex forces): explicit, or fixed-point sub-iterations with Aitken's
-/// relaxation on W, every one restarting the fluid step from level n.
+/// relaxation or IQN-ILS on W, every one restarting the fluid step from level n.
 class PartitionedStep {
  public:
   explicit PartitionedStep(const CouplingOptions& opt);
@@ -89,6 +93,7 @@ class PartitionedStep {
   struct SavedLevels;  // the fluid's levels n and n-1 and the last iterate (strong scheme)
   CouplingOptions opt_;
   AitkenRelaxation aitken_;
+  InterfaceQuasiNewton quasi_newton_;
   std::unique_ptr<SavedLevels> saved_;  // allocated at the first strong step
 };
 

@@ -79,6 +79,7 @@ struct CouplingConfig {
   bool aitken = true, predictor = true;
   double wall_gap = 3.0;  // grid spacings
   std::string membrane_load = "balance";  // or "probes"
+  bool quasi_newton = false;              // IQN-ILS instead of Aitken (strong scheme)
 };
 
 struct TimeConfig {

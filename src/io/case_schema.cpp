@@ -356,6 +356,10 @@ std::vector<KeySpec> build_keys() {
                           "First relaxation factor of every step (Aitken), or the constant one (`aitken` = false)."),
                       0.0, 1.0));
   k.push_back(key("coupling.aitken", T::boolean, "-", "true", "Aitken update of the relaxation factor."));
+  k.push_back(key("coupling.quasi_newton", T::boolean, "-", "false",
+                  "Strong scheme: IQN-ILS (an inverse Jacobian fitted to the step's iterates) instead of Aitken "
+                  "after the first relaxed sub-iteration; for membranes, whose many shape modes no single factor "
+                  "covers (docs/fsi.md)."));
   k.push_back(key("coupling.predictor", T::boolean, "-", "true",
                   "Strong scheme: start a step from the force extrapolated from the last two steps."));
   k.push_back(at_least(key("coupling.wall_gap", T::number, "-", "3.0",

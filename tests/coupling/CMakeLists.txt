@@ -1,3 +1,5 @@
+# IQN-ILS on linear and nonlinear fixed points with many unstable modes (milliseconds).
+hibmpm_add_test(test_coupling_quasi_newton SOURCES test_interface_quasi_newton.cpp LABELS coupling)
 # FSI coupling: Aitken relaxation, released spheres accelerating with their added mass (explicit
 # and strongly coupled schemes, heavy and light bodies), 1 and 2 ranks; about a minute each, so
 # not in the sanitizer pass (the coupling runs there inside test_cli's settling sphere).
