@@ -116,9 +116,9 @@ int run_validation(const std::vector<std::string>& names, ValidationMode mode, c
 }
 
 ShippedRun run_shipped_case(const ValidationContext& ctx, const std::string& case_file_name,
-                            const std::vector<std::string>& overrides) {
+                            const std::vector<std::string>& overrides, const std::string& subdir) {
   ShippedRun r;
-  r.dir = ctx.dir / "run";
+  r.dir = ctx.dir / subdir;
   RunOptions opt;
   opt.case_file = (std::filesystem::path(HIBMPM_SOURCE_DIR) / "cases" / case_file_name).string();
   opt.out_dir = r.dir.string();

@@ -61,7 +61,7 @@ std::filesystem::path shared_reference(const std::string& name);
 std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& path,
                                                   const std::vector<std::string>& names);
 
-/// A shipped case of cases/ run through `hibmpm run` into ctx.dir / "run" with `overrides`
+/// A shipped case of cases/ run through `hibmpm run` into ctx.dir / subdir with `overrides`
 /// (section.key=value): its wall time, and the message if it ended in a NumericalError (the
 /// series written up to then is still there).
 struct ShippedRun {
@@ -70,7 +70,7 @@ struct ShippedRun {
   std::string failure;
 };
 ShippedRun run_shipped_case(const ValidationContext& ctx, const std::string& case_file_name,
-                            const std::vector<std::string>& overrides);
+                            const std::vector<std::string>& overrides, const std::string& subdir = "run");
 
 /// Runs a plotting script from tools/ with Debian's python (it has matplotlib).
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -42,58 +43,78 @@ double mean_over(const Curve& c, double from, double to) {
   return n > 0 ? s / n : std::nan("");
 }
 
-ValidationResult run_capsule(const ValidationContext& ctx) {
-  ValidationResult r;
+constexpr double kShearRate = 75.0;             // of cases/capsule_G0.05.toml (1/s)
+constexpr double kViscousScale = 1.2e-3 * 75.0 * 3.3e-6;  // mu gamma a (N/m): E h = this / G
+
+struct CapsuleRun {
+  Curve computed;  // gamma t, D
+  double D = 0.0, angle = 0.0, drift = 0.0;  // over the last unit of gamma t; largest |V / V0 - 1|
+  ShippedRun run;
+  std::string grid;
+};
+
+// The shipped capsule at capillary number G (the case's own 0.0495 if G = 0) into ctx.dir / subdir.
+// Quick: the shipped case (d/h 10, walls at 3 a) to gamma t = 4. Full: d/h 20, walls at 4 a, 5120
+// triangles, to gamma t = 8, half the time step (the explicit coupling's limit scales with the
+// membrane mass over the load's response distance, about h / 2).
+CapsuleRun run_capsule_at(const ValidationContext& ctx, double G, const std::string& subdir) {
   const bool full = ctx.mode == ValidationMode::full;
-  const double gamma = 75.0;  // shear rate of cases/capsule_G0.05.toml (1/s)
-  // Quick: the shipped case (d/h 10, walls at 3 a) to gamma t = 4. Full: d/h 20, walls at 4 a,
-  // 5120 triangles, to gamma t = 8, half the time step (the explicit coupling's limit scales with
-  // the membrane mass over the load's response distance, about h / 2).
   const double end = full ? 8.0 : 4.0;
-  std::vector<std::string> overrides = {fmt::format("time.end={:.6g}", end / gamma)};
+  std::vector<std::string> overrides = {fmt::format("time.end={:.6g}", end / kShearRate)};
+  if (G > 0.0) overrides.push_back(fmt::format("body[0].material.surface_modulus={:.8g}", kViscousScale / G));
   if (full)
     overrides.insert(overrides.end(), {"grid.nodes=[80,81,80]", "grid.lo=[-13.2e-6,-13.2e-6,-13.2e-6]",
                                        "grid.hi=[13.2e-6,13.2e-6,13.2e-6]", "boundary.ymin.velocity=[-9.9e-4,0.0,0.0]",
                                        "boundary.ymax.velocity=[9.9e-4,0.0,0.0]", "body[0].triangles=5120",
                                        "solver.beta=40000.0", "time.dt=3.3333e-4"});
-  const ShippedRun run = run_shipped_case(ctx, "capsule_G0.05.toml", overrides);
+  CapsuleRun c;
+  c.run = run_shipped_case(ctx, "capsule_G0.05.toml", overrides, subdir);
   const auto sim =
-      read_csv_columns(run.dir / "series.csv", {"time", "capsule.D", "capsule.angle_deg", "capsule.volume_change"});
-  Curve computed;
+      read_csv_columns(c.run.dir / "series.csv", {"time", "capsule.D", "capsule.angle_deg", "capsule.volume_change"});
   for (std::size_t n = 0; n < sim[0].size(); ++n)
-    computed.t.push_back(gamma * sim[0][n]), computed.D.push_back(sim[1][n]);
-  const double t_end = computed.t.empty() ? 0.0 : computed.t.back();
+    c.computed.t.push_back(kShearRate * sim[0][n]), c.computed.D.push_back(sim[1][n]);
+  const double t_end = c.computed.t.empty() ? 0.0 : c.computed.t.back();
   // The steady value: the mean over the last unit of gamma t (the references are flat there).
-  const double D = mean_over(computed, t_end - 1.0, t_end);
-  const Curve db = reference_curve("DoddiBagchi2008_D_vs_t_G0.05_sparse.csv");
-  const Curve rp = reference_curve("RamanujanPozrikidis1998_D_vs_t_G0.05.csv");
-  const double D_db = mean_over(db, 3.0, 1e9), D_rp = mean_over(rp, 3.0, 1e9);
-  double drift = 0.0, angle = 0.0;
+  c.D = mean_over(c.computed, t_end - 1.0, t_end);
   int in_window = 0;
   for (std::size_t n = 0; n < sim[0].size(); ++n) {
-    drift = std::max(drift, std::fabs(sim[3][n]));
-    if (computed.t[n] >= t_end - 1.0) angle += sim[2][n], ++in_window;
+    c.drift = std::max(c.drift, std::fabs(sim[3][n]));
+    if (c.computed.t[n] >= t_end - 1.0) c.angle += sim[2][n], ++in_window;
   }
-  angle /= std::max(in_window, 1);
-  const std::string grid = fmt::format(
+  c.angle /= std::max(in_window, 1);
+  c.grid = fmt::format(
       "{}, gamma t = {:.2f}, {} steps, {:.0f} s wall",
       full ? "80x81x80 (d/h 20, walls at 4 a), 5120 triangles" : "40x31x30 (d/h 10, walls at 3 a), 1280 triangles",
-      t_end, computed.t.size(), run.wall_seconds);
-  r.rows.push_back({"D_steady_rel_err", std::fabs(D / D_db - 1.0), 0.0, full ? 0.06 : 0.15, Sense::at_most, grid});
-  r.rows.push_back({"D_steady", D, D_db, std::nullopt, Sense::at_most, grid});
-  r.rows.push_back({"D_vs_Ramanujan_Pozrikidis", std::fabs(D / D_rp - 1.0), 0.0, std::nullopt, Sense::at_most, grid});
-  r.rows.push_back({"inclination_deg", angle, std::nullopt, std::nullopt, Sense::at_most, grid});
-  r.rows.push_back({"volume_drift", drift, 0.0, std::nullopt, Sense::at_most, grid});
+      t_end, c.computed.t.size(), c.run.wall_seconds);
+  return c;
+}
+
+// Two-column csv of a curve for plot_profiles.py.
+void write_curve(const std::filesystem::path& path, const std::string& label, const Curve& c) {
+  std::ofstream f(path);
+  f << "gamma t," << label << "\n";
+  for (std::size_t n = 0; n < c.t.size(); ++n) f << fmt::format("{:.6g},{:.8g}\n", c.t[n], c.D[n]);
+}
+
+// The late-time value of Doddi & Bagchi (2008) at G: the mean of their record over gamma t >= 3.
+Curve doddi_bagchi(double G) { return reference_curve(fmt::format("DoddiBagchi2008_D_vs_t_G{:g}_sparse.csv", G)); }
+
+ValidationResult run_capsule(const ValidationContext& ctx) {
+  ValidationResult r;
+  const bool full = ctx.mode == ValidationMode::full;
+  const CapsuleRun c = run_capsule_at(ctx, 0.0, "run");
+  const Curve db = doddi_bagchi(0.05);
+  const Curve rp = reference_curve("RamanujanPozrikidis1998_D_vs_t_G0.05.csv");
+  const double D_db = mean_over(db, 3.0, 1e9), D_rp = mean_over(rp, 3.0, 1e9);
+  r.rows.push_back({"D_steady_rel_err", std::fabs(c.D / D_db - 1.0), 0.0, full ? 0.06 : 0.15, Sense::at_most, c.grid});
+  r.rows.push_back({"D_steady", c.D, D_db, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"D_vs_Ramanujan_Pozrikidis", std::fabs(c.D / D_rp - 1.0), 0.0, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"inclination_deg", c.angle, std::nullopt, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"volume_drift", c.drift, 0.0, std::nullopt, Sense::at_most, c.grid});
   if (mpi_rank(ctx.comm) == 0) {
     const auto out = ctx.dir / "taylor_D.csv", ref = ctx.dir / "doddi_bagchi.csv";
-    std::ofstream c(out);
-    c << "gamma t,hibmpm\n";
-    for (std::size_t n = 0; n < computed.t.size(); ++n)
-      c << fmt::format("{:.6g},{:.8g}\n", computed.t[n], computed.D[n]);
-    std::ofstream x(ref);
-    x << "gamma t,Doddi & Bagchi (2008)\n";
-    for (std::size_t n = 0; n < db.t.size(); ++n) x << fmt::format("{:.6g},{:.8g}\n", db.t[n], db.D[n]);
-    c.close(), x.close();
+    write_curve(out, "hibmpm", c.computed);
+    write_curve(ref, "Doddi & Bagchi (2008)", db);
     if (run_plot_script("plot_profiles.py",
                         {(ctx.dir / "taylor_D.png").string(), "Capsule in shear, G = 0.05", "--panel", out.string(),
                          "--ref", ref.string(), "--ylabel", "Taylor parameter D"}))
@@ -106,7 +127,45 @@ ValidationResult run_capsule(const ValidationContext& ctx) {
       "vertex loads from the discrete momentum balance. D = (L - B) / (L + B) of the equivalent ellipsoid in the "
       "shear plane, its mean over the last unit of gamma t against the late-time mean of Doddi & Bagchi (2008, "
       "{:.3f}); Ramanujan & Pozrikidis (1998) give {:.3f}. Quick bound 15 %, full 6 %. {}",
-      D_db, D_rp, run.failure.empty() ? "" : "The run stopped: " + run.failure);
+      D_db, D_rp, c.run.failure.empty() ? "" : "The run stopped: " + c.run.failure);
+  return r;
+}
+
+// The same capsule at the other capillary numbers of Doddi & Bagchi's records.
+ValidationResult run_capsule_sweep(const ValidationContext& ctx) {
+  ValidationResult r;
+  const bool full = ctx.mode == ValidationMode::full;
+  double worst = 0.0;
+  std::string failures, grid;
+  std::vector<std::string> plot = {(ctx.dir / "taylor_D.png").string(), "Capsules in shear"};
+  for (double G : {0.0125, 0.025, 0.1, 0.2}) {
+    const std::string tag = fmt::format("G{:g}", G);
+    const CapsuleRun c = run_capsule_at(ctx, G, tag);
+    const Curve db = doddi_bagchi(G);
+    const double D_db = mean_over(db, 3.0, 1e9);
+    const double err = std::fabs(c.D / D_db - 1.0);
+    worst = std::max(worst, std::isfinite(err) ? err : std::numeric_limits<double>::infinity());
+    r.rows.push_back({"D_" + tag, c.D, D_db, std::nullopt, Sense::at_most, c.grid});
+    r.rows.push_back({"inclination_deg_" + tag, c.angle, std::nullopt, std::nullopt, Sense::at_most, c.grid});
+    if (!c.run.failure.empty()) failures += fmt::format(" G = {:g}: {}", G, c.run.failure);
+    grid = c.grid;
+    if (mpi_rank(ctx.comm) == 0) {
+      const auto out = ctx.dir / (tag + ".csv"), ref = ctx.dir / (tag + "_doddi_bagchi.csv");
+      write_curve(out, "hibmpm", c.computed);
+      write_curve(ref, "Doddi & Bagchi (2008)", db);
+      plot.insert(plot.end(), {"--panel", out.string(), "--ref", ref.string(), "--ylabel", "Taylor parameter D",
+                               "--title", fmt::format("G = {:g}", G)});
+    }
+  }
+  r.rows.insert(r.rows.begin(), {"max_D_rel_err", worst, 0.0, full ? 0.08 : 0.25, Sense::at_most, grid});
+  if (mpi_rank(ctx.comm) == 0 && run_plot_script("plot_profiles.py", plot)) r.plots.push_back("taylor_D.png");
+  r.notes = fmt::format(
+      "The capsule of capsule_G0.05 with E h = mu gamma a / G for G = 0.0125, 0.025, 0.1, 0.2, each against the "
+      "mean of Doddi & Bagchi (2008) over gamma t >= 3; max_D_rel_err is the largest relative error of the four. "
+      "The quick grid (d/h 10, walls at 3 a, period 8 a) under-resolves the long capsules: at G = 0.2 the short "
+      "semi-axis is about 2.6 spacings and the long axis leaves less than 4 a to the periodic image, hence the "
+      "quick bound of 25 % (full 8 %).{}",
+      failures.empty() ? "" : " Runs stopped:" + failures);
   return r;
 }
 
@@ -115,6 +174,11 @@ const bool registered_capsule = register_validation(
      "Initially spherical neo-Hookean capsule in simple shear at G = 0.05 (paper Section 5.4): steady Taylor "
      "parameter against Doddi & Bagchi (2008) and Ramanujan & Pozrikidis (1998).",
      run_capsule});
+const bool registered_capsule_sweep = register_validation(
+    {"capsule_sweep",
+     "The capsule in shear at G = 0.0125, 0.025, 0.1 and 0.2: steady Taylor parameters against Doddi & Bagchi "
+     "(2008).",
+     run_capsule_sweep});
 
 }  // namespace
 }  // namespace hibmpm

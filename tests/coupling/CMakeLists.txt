@@ -5,5 +5,8 @@ hibmpm_add_test(test_coupling_quasi_newton SOURCES test_interface_quasi_newton.c
 # not in the sanitizer pass (the coupling runs there inside test_cli's settling sphere).
 hibmpm_add_test(test_coupling_fsi SOURCES test_fsi.cpp RANKS 1 2 LABELS coupling slow)
 # Membranes in the flow: a stretched Mooney-Rivlin sphere in fluid at rest keeps its volume and
-# carries the Laplace pressure of its tension (explicit and strong schemes, 1 and 2 ranks).
-hibmpm_add_test(test_coupling_membrane SOURCES test_membrane_coupling.cpp RANKS 1 2 LABELS coupling)
+# carries the Laplace pressure of its tension (explicit and strong schemes), and one inflated
+# through the fluid carries the Laplace jump of its stretch, 1 and 2 ranks. The light membrane
+# of the strong scheme with IQN-ILS (over a minute) runs apart, out of the sanitizer pass.
+hibmpm_add_test(test_coupling_membrane SOURCES test_membrane_coupling.cpp RANKS 1 2 LABELS coupling
+  SLOW "*QuasiNewton*")

@@ -16,6 +16,7 @@
 #include "grid/generators.hpp"
 #include "grid/petsc.hpp"
 #include "solid/shape_measures.hpp"
+#include "util/errors.hpp"
 
 namespace hibmpm {
 namespace {
@@ -93,11 +94,23 @@ TEST(MembraneCoupling, AStretchedMembraneHoldsTheLaplacePressureOfItsTension) {
 // inside pumped in, the fluid outside leaving through open faces. At the end of the ramp the
 // jump the membrane carries is the Laplace jump of its stretch, the volume is the target and the
 // flow is a uniform dilation inside (div v = dV/dt / V, not zero) and a source flow outside.
-// Measured (25^3 nodes, 1280 triangles, 20 steps): the jump 2.5 % below 2 T / r, the stretch
-// to 1e-5, the radial speed at 1.3 R 0.61 of dr/dt (source flow: 0.59).
-TEST(MembraneCoupling, AMembraneInflatedThroughTheFluidCarriesTheLaplaceJumpOfItsStretch) {
+// Measured (25^3 nodes, 1280 triangles, 20 steps, explicit): the jump 1.5 % above 2 T / r, the
+// stretch to 1e-5, the radial speed at 1.3 R 0.61 of dr/dt (source flow: 0.59). A membrane as
+// light as the fluid inside folds with the explicit scheme; strongly coupled with IQN-ILS
+// (5.6 fluid solves a step) it ends 1.4 % below.
+struct Inflated {
+  double lambda = 0.0, jump = 0.0, laplace = 0.0;  // stretch reached, its jump, 2 T / r
+  double volume_error = 0.0;                       // |V / V_target - 1|
+  double outside = 0.0;                            // radial speed at 1.3-1.5 R over dr/dt
+  int fluid_solves = 0, unconverged = 0;
+};
+
+constexpr double kR0 = 0.6, kStretch = 1.15, kDt = 0.05, kRamp = 1.0;
+
+// The sphere inflated to kStretch over kRamp (20 steps) with membrane mass rho_s h0 = areal
+// (in rho_f r0 units times r0) and coupling opt. Throws NumericalError if the membrane folds.
+Inflated inflate_through_the_fluid(double areal, const CouplingOptions& opt) {
   const int n = 25;
-  const double r0 = 0.6, stretch = 1.15, dt = 0.05, ramp = 1.0;
   const GridRecipe g = cartesian_grid({n, n, n}, Vec3(-1.2, -1.2, -1.2), Vec3(1.2, 1.2, 1.2), {false, false, false});
   FluidParams p = vf::lid_cavity_params(10.0);
   p.ib_volume_flux_correction = true;
@@ -106,52 +119,79 @@ TEST(MembraneCoupling, AMembraneInflatedThroughTheFluidCarriesTheLaplaceJumpOfIt
   p.max_pseudo_iterations = 400;
   vf::FlowCase c =
       vf::make_flow_case(PETSC_COMM_WORLD, g, p, BoundaryConditions::all(g.layout.periodic, BoundaryKind::outflow));
-  const SurfaceMesh reference = icosphere(6, r0);
+  const SurfaceMesh reference = icosphere(6, kR0);
   const MembraneMooneyRivlin law{1.0, 0.5, 0.02};
   MpmParams mp;
   mp.h = 0.1;
   // FLIP: PIC's transfers damp every point velocity a little each step, a drag of order
   // m (dr/dt) / dt on a moving membrane (here 1.4 times the Laplace jump at the default PIC).
   mp.flip = 0.99;
-  // rho_s h0 = 40 rho_f r0: the explicit scheme's stable side (docs/fsi.md, "Membranes").
-  MpmSolver membrane(reference, law, 40.0 * r0, MembraneModel::Triangles, mp);
+  MpmSolver membrane(reference, law, areal * kR0, MembraneModel::Triangles, mp);
   ImmersedBodiesOptions o;
   o.two_sided = true;
   o.search_radius = 2.0 * 2.4 / (n - 1);
   ImmersedBodies ib(*c.grid, {reference}, std::vector<PrescribedMotion>(1), o);
-  MembraneCoupling coupling(ib, {FreeMembrane{0, membrane, 0.0, stretch, ramp}}, CouplingOptions{});
+  MembraneCoupling coupling(ib, {FreeMembrane{0, membrane, 0.0, kStretch, kRamp}}, opt);
   coupling.place_membranes();
   ib.update(*c.solver, 0.0);
   vf::set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
-  const int steps = int(std::lround(ramp / dt));
+  Inflated f;
+  const int steps = int(std::lround(kRamp / kDt));
   for (int step = 0; step < steps; ++step) {
-    const CouplingReport rep = coupling.step(*c.solver, dt);
-    ASSERT_TRUE(rep.converged) << "step " << step;
+    const CouplingReport rep = coupling.step(*c.solver, kDt);
+    f.fluid_solves += rep.iterations;
+    f.unconverged += !rep.converged;
   }
   const SurfaceMesh& now = ib.surfaces()[0];
-  const FreeMembrane& m = coupling.membrane(0);
-  const double lambda = mean_vertex_radius(now.vertices) / mean_vertex_radius(reference.vertices);
-  const double laplace = 2.0 * law.equibiaxial_tension(lambda) / (lambda * r0);
-  const double jump = coupling.pressure_jump(0);
-  double out = 0.0;  // radial speed just outside over dr/dt
+  f.lambda = mean_vertex_radius(now.vertices) / mean_vertex_radius(reference.vertices);
+  f.laplace = 2.0 * law.equibiaxial_tension(f.lambda) / (f.lambda * kR0);
+  f.jump = coupling.pressure_jump(0);
+  f.volume_error = std::abs(enclosed_volume(now.vertices, now.triangles) / coupling.membrane(0).target_volume(kRamp) - 1.0);
   for_each(c.grid->owned(), [&](int i, int j, int k) {
     const Vec3 x = c.grid->x(i, j, k);
     const double r = x.norm();
-    if (r > 1.3 * lambda * r0 && r < 1.5 * lambda * r0) {
+    if (r > 1.3 * f.lambda * kR0 && r < 1.5 * f.lambda * kR0) {
       const FlowState& q = c.solver->state();
-      out = std::max(out, Vec3(q.u(i, j, k), q.v(i, j, k), q.w(i, j, k)).dot(x / r));
+      f.outside = std::max(f.outside, Vec3(q.u(i, j, k), q.v(i, j, k), q.w(i, j, k)).dot(x / r));
     }
   });
-  MPI_Allreduce(MPI_IN_PLACE, &out, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
-  const double rate = (stretch - 1.0) * r0 / ramp;
-  std::printf("stretch %.5f (target %.5f), jump %.6g, Laplace %.6g (%+.2f %%), outside speed %.3f of dr/dt\n", lambda,
-              stretch, jump, laplace, 100.0 * (jump / laplace - 1.0), out / rate);
-  EXPECT_NEAR(enclosed_volume(now.vertices, now.triangles) / m.target_volume(ramp), 1.0, 1e-9);
-  EXPECT_NEAR(lambda, stretch, 2e-3);
-  EXPECT_NEAR(jump / laplace, 1.0, 0.05);  // measured -2.5 %: the membrane rings from the start of the ramp
+  MPI_Allreduce(MPI_IN_PLACE, &f.outside, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+  f.outside /= (kStretch - 1.0) * kR0 / kRamp;
+  std::printf("stretch %.5f, jump %.6g, Laplace %.6g (%+.2f %%), outside speed %.3f of dr/dt, %d fluid solves, "
+              "%d unconverged steps\n",
+              f.lambda, f.jump, f.laplace, 100.0 * (f.jump / f.laplace - 1.0), f.outside, f.fluid_solves,
+              f.unconverged);
+  return f;
+}
+
+TEST(MembraneCoupling, AMembraneInflatedThroughTheFluidCarriesTheLaplaceJumpOfItsStretch) {
+  CouplingOptions opt;
+  opt.scheme = CouplingScheme::explicit_staggered;
+  // rho_s h0 = 40 rho_f r0: the explicit scheme's stable side (docs/fsi.md, "Membranes").
+  const Inflated f = inflate_through_the_fluid(40.0, opt);
+  EXPECT_LT(f.volume_error, 1e-9);
+  EXPECT_NEAR(f.lambda, kStretch, 2e-3);
+  EXPECT_NEAR(f.jump / f.laplace, 1.0, 0.05);  // measured +1.5 %: the membrane rings from the start of the ramp
   // A source flow u = R^2 R' / r^2 outside: at r = 1.3 R it is 0.59 R'; at rest it would be 0.
-  EXPECT_GT(out / rate, 0.4);
-  EXPECT_LT(out / rate, 0.8);
+  EXPECT_GT(f.outside, 0.4);
+  EXPECT_LT(f.outside, 0.8);
+}
+
+// A membrane as light as the fluid it encloses (rho_s h0 = rho_f r0): the explicit scheme
+// folds it, the strong one with IQN-ILS inflates it.
+TEST(MembraneCoupling, TheStrongSchemeWithQuasiNewtonInflatesAMembraneTheExplicitOneFolds) {
+  CouplingOptions explicit_opt;
+  explicit_opt.scheme = CouplingScheme::explicit_staggered;
+  EXPECT_THROW(inflate_through_the_fluid(1.0, explicit_opt), NumericalError);
+  CouplingOptions opt;
+  opt.scheme = CouplingScheme::strong;
+  opt.quasi_newton = true;
+  opt.tolerance = 3e-3;
+  const Inflated f = inflate_through_the_fluid(1.0, opt);
+  EXPECT_EQ(f.unconverged, 0);
+  EXPECT_LT(f.volume_error, 1e-9);
+  EXPECT_NEAR(f.lambda, kStretch, 2e-3);
+  EXPECT_NEAR(f.jump / f.laplace, 1.0, 0.05);
 }
 
 }  // namespace
