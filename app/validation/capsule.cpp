@@ -54,19 +54,21 @@ struct CapsuleRun {
 };
 
 // The shipped capsule at capillary number G (the case's own 0.0495 if G = 0) into ctx.dir / subdir.
-// Quick: the shipped case (d/h 10, walls at 3 a) to gamma t = 4. Full: d/h 20, walls at 4 a, 5120
-// triangles, to gamma t = 8, half the time step (the explicit coupling's limit scales with the
-// membrane mass over the load's response distance, about h / 2).
+// Quick: the shipped case (d/h 10, walls at 3 a) to gamma t = 4. Full: d/h 14 and walls at 5 a
+// (on d/h 10 they change D by 1.2 % from 4 a to 5 a, and about 0.7 % remain beyond), 2420
+// triangles, to gamma t = 6, the membrane twice as heavy (the explicit coupling's limit scales
+// with the membrane mass over the load's response distance, about h / 2).
 CapsuleRun run_capsule_at(const ValidationContext& ctx, double G, const std::string& subdir) {
   const bool full = ctx.mode == ValidationMode::full;
-  const double end = full ? 8.0 : 4.0;
+  const double end = full ? 6.0 : 4.0;
   std::vector<std::string> overrides = {fmt::format("time.end={:.6g}", end / kShearRate)};
   if (G > 0.0) overrides.push_back(fmt::format("body[0].material.surface_modulus={:.8g}", kViscousScale / G));
   if (full)
-    overrides.insert(overrides.end(), {"grid.nodes=[80,81,80]", "grid.lo=[-13.2e-6,-13.2e-6,-13.2e-6]",
-                                       "grid.hi=[13.2e-6,13.2e-6,13.2e-6]", "boundary.ymin.velocity=[-9.9e-4,0.0,0.0]",
-                                       "boundary.ymax.velocity=[9.9e-4,0.0,0.0]", "body[0].triangles=5120",
-                                       "solver.beta=40000.0", "time.dt=3.3333e-4"});
+    overrides.insert(
+        overrides.end(),
+        {"grid.nodes=[56,71,56]", "grid.lo=[-13.2e-6,-16.5e-6,-13.2e-6]", "grid.hi=[13.2e-6,16.5e-6,13.2e-6]",
+         "boundary.ymin.velocity=[-1.2375e-3,0.0,0.0]", "boundary.ymax.velocity=[1.2375e-3,0.0,0.0]",
+         "body[0].triangles=2420", "body[0].density=5.876e7", "solver.beta=20000.0"});
   CapsuleRun c;
   c.run = run_shipped_case(ctx, "capsule_G0.05.toml", overrides, subdir);
   const auto sim =
@@ -84,7 +86,7 @@ CapsuleRun run_capsule_at(const ValidationContext& ctx, double G, const std::str
   c.angle /= std::max(in_window, 1);
   c.grid = fmt::format(
       "{}, gamma t = {:.2f}, {} steps, {:.0f} s wall",
-      full ? "80x81x80 (d/h 20, walls at 4 a), 5120 triangles" : "40x31x30 (d/h 10, walls at 3 a), 1280 triangles",
+      full ? "56x71x56 (d/h 14, walls at 5 a), 2420 triangles" : "40x31x30 (d/h 10, walls at 3 a), 1280 triangles",
       t_end, c.computed.t.size(), c.run.wall_seconds);
   return c;
 }
