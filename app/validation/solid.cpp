@@ -186,7 +186,7 @@ ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
     }
     if (run_plot_script("plot_inflation.py",
                         {(ctx.dir / "pressure_stretch.png").string(), (ctx.dir / "analytic.csv").string(),
-                         fmt::format("coupled, 3920 triangles, t = 2 s to the end of the ramp={}", path.string())}))
+                         fmt::format("coupled, 3920 triangles, from 2 s to the end of the ramp={}", path.string())}))
       r.plots.push_back("pressure_stretch.png");
   }
   r.notes = fmt::format(
