@@ -51,6 +51,17 @@ double residual(const std::vector<double>& x, const std::vector<double>& g) {
   return std::sqrt(s);
 }
 
+// IQN-ILS from x until |G(x) - x| < tol or cap iterations; returns the iterations taken.
+int iterate(InterfaceQuasiNewton& iqn, const Spread& sp, const Vec& b, double cubic, double tol, int cap, Vec& x) {
+  int it = 0;
+  for (; it < cap; ++it) {
+    const Vec g = sp.G(b, x, cubic);
+    if (residual(x, g) < tol) break;
+    x = iqn.next(x, g);
+  }
+  return it;
+}
+
 TEST(InterfaceQuasiNewton, SolvesALinearFixedPointWithManyUnstableModesInNPlusOneIterations) {
   const Spread sp;
   Vec b(kN);
@@ -58,12 +69,7 @@ TEST(InterfaceQuasiNewton, SolvesALinearFixedPointWithManyUnstableModesInNPlusOn
   const Vec exact = sp.solve_linear(b);
   InterfaceQuasiNewton iqn(0.5);
   std::vector<double> x(kN, 0.0);
-  int it = 0;
-  for (; it < 40; ++it) {
-    const std::vector<double> g = sp.G(b, x, 0.0);
-    if (residual(x, g) < 1e-11) break;
-    x = iqn.next(x, g);
-  }
+  const int it = iterate(iqn, sp, b, 0.0, 1e-11, 40, x);
   // Aitken on the same map, for the record: one factor for eigenvalues 0.1 ... 50.
   AitkenRelaxation aitken(0.5);
   std::vector<double> y(kN, 0.0);
@@ -91,12 +97,7 @@ TEST(InterfaceQuasiNewton, ConvergesOnANonlinearMapAndRestartsCleanly) {
     iqn.restart();
     EXPECT_EQ(iqn.columns(), 0);
     std::vector<double> x(kN, 0.0);
-    int it = 0;
-    for (; it < 60; ++it) {
-      const std::vector<double> g = sp.G(b, x, 0.05);
-      if (residual(x, g) < 1e-10) break;
-      x = iqn.next(x, g);
-    }
+    const int it = iterate(iqn, sp, b, 0.05, 1e-10, 60, x);
     std::printf("nonlinear pass %d: %d iterations\n", pass, it);
     EXPECT_LT(it, 40);
     if (pass == 0)

@@ -30,17 +30,30 @@ struct Held {
   double speed = 0.0;                    // largest fluid speed over the capillary speed T / mu
 };
 
-Held hold_a_stretched_membrane(CouplingScheme scheme) {
-  const int n = 25;
-  const double r = 0.6, lambda = 1.25, dt = 0.05;
+constexpr int kNodes = 25;  // on [-1.2, 1.2]^3: d/h 12 for a sphere of radius 0.6
+
+// The fluid of the membrane tests: Re 10, the cube's faces all of one kind.
+vf::FlowCase membrane_box(BoundaryKind faces) {
+  const int n = kNodes;
   const GridRecipe g = cartesian_grid({n, n, n}, Vec3(-1.2, -1.2, -1.2), Vec3(1.2, 1.2, 1.2), {false, false, false});
   FluidParams p = vf::lid_cavity_params(10.0);
   p.ib_volume_flux_correction = true;
   p.multigrid_levels = 3;
   p.beta = 400.0;
   p.max_pseudo_iterations = 400;
-  vf::FlowCase c =
-      vf::make_flow_case(PETSC_COMM_WORLD, g, p, BoundaryConditions::all(g.layout.periodic, BoundaryKind::no_slip));
+  return vf::make_flow_case(PETSC_COMM_WORLD, g, p, BoundaryConditions::all(g.layout.periodic, faces));
+}
+
+ImmersedBodiesOptions two_sided_options() {
+  ImmersedBodiesOptions o;
+  o.two_sided = true;
+  o.search_radius = 2.0 * 2.4 / (kNodes - 1);
+  return o;
+}
+
+Held hold_a_stretched_membrane(CouplingScheme scheme) {
+  const double r = 0.6, lambda = 1.25, dt = 0.05;
+  vf::FlowCase c = membrane_box(BoundaryKind::no_slip);
   const SurfaceMesh reference = icosphere(6, r / lambda);
   const MembraneMooneyRivlin law{1.0, 0.5, 0.02};
   MpmParams mp;
@@ -48,9 +61,7 @@ Held hold_a_stretched_membrane(CouplingScheme scheme) {
   MpmSolver membrane(reference, law, 0.5, MembraneModel::Triangles, mp);
   for (Vec3& x : membrane.points().x) x *= lambda;
   SurfaceMesh placed{membrane.points().x, reference.triangles};
-  ImmersedBodiesOptions o;
-  o.two_sided = true;
-  o.search_radius = 2.0 * 2.4 / (n - 1);
+  const ImmersedBodiesOptions o = two_sided_options();
   ImmersedBodies ib(*c.grid, {placed}, std::vector<PrescribedMotion>(1), o);
   CouplingOptions copt;
   copt.scheme = scheme;
@@ -73,7 +84,7 @@ Held hold_a_stretched_membrane(CouplingScheme scheme) {
     h.speed = std::max(h.speed, Vec3(q.u(i, j, k), q.v(i, j, k), q.w(i, j, k)).norm());
   });
   MPI_Allreduce(MPI_IN_PLACE, &h.speed, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
-  h.speed /= law.equibiaxial_tension(lambda) * p.reynolds;
+  h.speed /= law.equibiaxial_tension(lambda) * c.solver->params().reynolds;
   return h;
 }
 
@@ -110,15 +121,7 @@ constexpr double kR0 = 0.6, kStretch = 1.15, kDt = 0.05, kRamp = 1.0;
 // The sphere inflated to kStretch over kRamp (20 steps) with membrane mass rho_s h0 = areal
 // (in rho_f r0 units times r0) and coupling opt. Throws NumericalError if the membrane folds.
 Inflated inflate_through_the_fluid(double areal, const CouplingOptions& opt) {
-  const int n = 25;
-  const GridRecipe g = cartesian_grid({n, n, n}, Vec3(-1.2, -1.2, -1.2), Vec3(1.2, 1.2, 1.2), {false, false, false});
-  FluidParams p = vf::lid_cavity_params(10.0);
-  p.ib_volume_flux_correction = true;
-  p.multigrid_levels = 3;
-  p.beta = 400.0;
-  p.max_pseudo_iterations = 400;
-  vf::FlowCase c =
-      vf::make_flow_case(PETSC_COMM_WORLD, g, p, BoundaryConditions::all(g.layout.periodic, BoundaryKind::outflow));
+  vf::FlowCase c = membrane_box(BoundaryKind::outflow);
   const SurfaceMesh reference = icosphere(6, kR0);
   const MembraneMooneyRivlin law{1.0, 0.5, 0.02};
   MpmParams mp;
@@ -127,9 +130,7 @@ Inflated inflate_through_the_fluid(double areal, const CouplingOptions& opt) {
   // m (dr/dt) / dt on a moving membrane (here 1.4 times the Laplace jump at the default PIC).
   mp.flip = 0.99;
   MpmSolver membrane(reference, law, areal * kR0, MembraneModel::Triangles, mp);
-  ImmersedBodiesOptions o;
-  o.two_sided = true;
-  o.search_radius = 2.0 * 2.4 / (n - 1);
+  const ImmersedBodiesOptions o = two_sided_options();
   ImmersedBodies ib(*c.grid, {reference}, std::vector<PrescribedMotion>(1), o);
   MembraneCoupling coupling(ib, {FreeMembrane{0, membrane, 0.0, kStretch, kRamp}}, opt);
   coupling.place_membranes();
