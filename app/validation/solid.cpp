@@ -128,11 +128,11 @@ double analytic_stretch(const InflationSetup& setup, double p) {
 ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
   const bool full = ctx.mode == ValidationMode::full;
   // Quick: the shipped case (33^3 nodes on [-3, 3]^3, d/h 10.7 at rest, 17 at lambda 1.6). Full: to
-  // lambda 2.05 over 52.5 s, 49^3 nodes (d/h 16 at rest, 32 at the end), the pressures of the MPM
+  // lambda 2.05 over 53.5 s, 49^3 nodes (d/h 16 at rest, 32 at the end), the pressures of the MPM
   // row. The targets stay inside the ramp: its end stops the membrane with a jolt.
   std::vector<double> lambdas;
   std::vector<std::string> overrides;
-  const double ramp = full ? 52.5 : 32.5;  // s, at dr/dt = 0.02 m/s
+  const double ramp = full ? 53.5 : 33.5;  // s: 2 s of smooth onset, then dr/dt = 0.02 m/s
   if (full) {
     for (int i = 1; i <= 20; ++i) lambdas.push_back(1.0 + 0.05 * i);
     overrides = {"grid.nodes=[49,49,49]", "body[0].load.volume_stretch=2.05",
@@ -179,21 +179,23 @@ ValidationResult run_inflation_fsi(const ValidationContext& ctx) {
     {
       std::ofstream csv(path);
       csv << "pressure,lambda\n";
-      // The ramp without its first 2 s, where the membrane's artificial mass rings from the
-      // impulsive start (jumps of +-4 Pa: m dr/dt / dt), and without the hold after it.
+      // The ramp without its 2 s onset, where the membrane's artificial mass takes m d2r/dt2 (up
+      // to 0.6 Pa), and without the hold after it.
       for (std::size_t n = 0; n < sim[0].size(); ++n)
         if (sim[0][n] >= 2.0 && sim[0][n] <= ramp) csv << fmt::format("{},{}\n", sim[2][n] * scale, sim[1][n]);
     }
-    if (run_plot_script("plot_inflation.py",
-                        {(ctx.dir / "pressure_stretch.png").string(), (ctx.dir / "analytic.csv").string(),
-                         fmt::format("coupled, 3920 triangles, from 2 s to the end of the ramp={}", path.string())}))
+    if (run_plot_script(
+            "plot_inflation.py",
+            {(ctx.dir / "pressure_stretch.png").string(), (ctx.dir / "analytic.csv").string(),
+             fmt::format("coupled, 3920 triangles, after the onset to the end of the ramp={}", path.string())}))
       r.plots.push_back("pressure_stretch.png");
   }
   r.notes = fmt::format(
       "The Mooney-Rivlin sphere of inflating_sphere (r0 = {}, h0 = {}, C1 = {}, C2 = {}) with fluid inside and "
       "outside (rho = 1, mu = 0.01, open faces), two-sided IB, MPM membrane loaded by the fluid's momentum "
       "exchange, explicit coupling. The fluid inside is pumped in uniformly: the enclosed volume follows "
-      "lambda(t)^3 V0, lambda ramped linearly (dr/dt = 0.02 m/s), and the pressure jump the membrane carries "
+      "lambda(t)^3 V0, lambda ramped at dr/dt = 0.02 m/s after a smooth 2 s onset, and the pressure jump the membrane "
+      "carries "
       "(the volume constraint's interior pressure plus the fluid loads' uniform part) is read where the mean "
       "vertex radius reaches each target stretch. err_fine = max |lambda / lambda_exact(p) - 1| with lambda_exact "
       "from the analytic curve at the measured jump, as the MPM row's err_fine; pressure_err = max |p / p(lambda) - "

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "ib/mesh_checks.hpp"
+#include "solid/material_points.hpp"
 #include "solid/shape_measures.hpp"
 #include "util/errors.hpp"
 #include "util/expression.hpp"
@@ -89,7 +90,7 @@ CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domai
                                      f.where(fmt::format("body[{}].load.volume_stretch", b)), s, e.what()));
       }
     }
-    if (c.bodies[b].model == "rigid") {
+    if (c.bodies[b].model == "rigid" || c.bodies[b].model == "mpm_solid") {
       // Its motion is unknown: the settling velocity scale sqrt(|g| d |rho_s / rho_f - 1|).
       const double ratio = c.bodies[b].density / c.fluid.density;
       out.speed = std::max(out.speed, c.bodies[b].velocity.norm() +
@@ -124,7 +125,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   std::vector<SurfaceMesh> at_rest;
   std::vector<PrescribedMotion> motion;
   std::vector<FreeRigidBody> free;
-  std::vector<FreeMembrane> membranes;
+  std::vector<FreeMpmBody> mpm;
   const Vec3 g = c.fluid.gravity * s.length / (s.velocity * s.velocity);
   Aabb near;
   for (std::size_t b = 0; b < c.bodies.size(); ++b) {
@@ -137,8 +138,10 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
     const Aabb box = bounding_box(m.vertices);
     near.add(box.lo), near.add(box.hi);
     if (c.bodies[b].model == "rigid") free.push_back(free_body(c.bodies[b], int(b), m, c.fluid.density));
-    membrane_of_.push_back(c.bodies[b].model == "membrane" ? int(membranes.size()) : -1);
-    if (c.bodies[b].model == "membrane") membranes.push_back(membrane(c.bodies[b], int(b), m, c.fluid.density, g));
+    const bool is_mpm = c.bodies[b].model == "membrane" || c.bodies[b].model == "mpm_solid";
+    mpm_of_.push_back(is_mpm ? int(mpm.size()) : -1);
+    if (c.bodies[b].model == "membrane") mpm.push_back(membrane(c.bodies[b], int(b), m, c.fluid.density, g));
+    if (c.bodies[b].model == "mpm_solid") mpm.push_back(soft_solid(c.bodies[b], int(b), m, c.fluid.density, g));
     at_rest.push_back(std::move(m));
     motion.push_back(prescribed_motion(c.bodies[b], s.length, s.velocity, 0.25 * c.time.dt / s.time()));
     moving_ = moving_ || c.bodies[b].moving();
@@ -148,6 +151,13 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   const Aabb box = near.grown(0.1 * (near.hi - near.lo).maxCoeff());
   const double h = spacing_near(grid, box);
   h_near_ = h;
+  for (const FreeMpmBody& m : mpm)
+    if (!m.is_membrane() && m.solid.params().h < h)
+      notes_.push_back(fmt::format(
+          "body '{}': its MPM cell ({:.3g} m) is finer than the fluid spacing near the bodies ({:.3g} m); the fluid "
+          "cannot hold the solid's sub-cell modes and the strong coupling may not converge (docs/fsi.md, \"Soft "
+          "solids\")",
+          names_[m.ib_index], m.solid.params().h * s.length, h * s.length));
   wall_gap_ = c.coupling.wall_gap * h;
   ImmersedBodiesOptions opt;
   opt.reconstruction.profile =
@@ -158,7 +168,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   opt.two_sided = !c.bodies.empty() && c.bodies[0].two_sided;  // all or none (checked with the case)
   flux_correction_ = c.ib.volume_flux_correction == "on" || (c.ib.volume_flux_correction == "auto" && moving_);
   bodies_ = std::make_unique<ImmersedBodies>(grid, std::move(at_rest), std::move(motion), opt);
-  if (free.empty() && membranes.empty()) return;
+  if (free.empty() && mpm.empty()) return;
   CouplingOptions copt;
   copt.scheme = c.coupling.scheme == "explicit" ? CouplingScheme::explicit_staggered : CouplingScheme::strong;
   copt.tolerance = c.coupling.tolerance;
@@ -167,11 +177,11 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.aitken = c.coupling.aitken;
   copt.quasi_newton = c.coupling.quasi_newton;
   copt.predictor = c.coupling.predictor;
-  if (!membranes.empty()) {
-    membranes_ = std::make_unique<MembraneCoupling>(
-        *bodies_, std::move(membranes), copt,
+  if (!mpm.empty()) {
+    mpm_ = std::make_unique<MpmBodyCoupling>(
+        *bodies_, std::move(mpm), copt,
         c.coupling.membrane_load == "probes" ? MembraneLoad::probes : MembraneLoad::balance);
-    membranes_->place_membranes();
+    mpm_->place_bodies();
   }
   if (free.empty()) return;
   coupling_ = std::make_unique<RigidBodyCoupling>(*bodies_, std::move(free), g, copt);
@@ -181,8 +191,8 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
 // A membrane in reference units (fluid density 1, length and speed of the run): its vertices
 // are the material points, its mass the membrane's rho_s h0 per area, its weight less the
 // buoyancy of its own material (the fluid inside is the fluid's).
-FreeMembrane FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
-                                  const Vec3& gravity) const {
+FreeMpmBody FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
+                                 const Vec3& gravity) const {
   const double L = scale_.length, stress = scale_.pressure() * L;  // membrane forces per length
   double edge = 0.0;
   for (const Tri& t : m.triangles) edge += (m.vertices[t[1]] - m.vertices[t[0]]).norm();
@@ -197,9 +207,42 @@ FreeMembrane FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceM
   MembraneLaw law = MembraneMooneyRivlin{b.c1 * b.thickness / stress, b.c2 * b.thickness / stress, 1.0};
   if (b.law == "neo_hookean") law = MembraneNeoHookean{b.surface_modulus / stress};
   const MembraneModel model = b.membrane_model == "edge" ? MembraneModel::Edges : MembraneModel::Triangles;
-  FreeMembrane f{index, MpmSolver(m, law, b.density * b.thickness / (fluid_density * L), model, prm), 0.0,
-                 b.volume_stretch, b.ramp_time / scale_.time()};
+  FreeMpmBody f{index, MpmSolver(m, law, b.density * b.thickness / (fluid_density * L), model, prm), 0.0,
+                b.volume_stretch, LoadRamp{b.ramp_time / scale_.time(), b.ramp_onset / scale_.time()}};
   for (Vec3& v : f.solid.points().v) v = b.velocity / scale_.velocity;
+  return f;
+}
+
+// A volumetric MPM solid in reference units (fluid density 1, stresses per rho_f U^2): points on
+// a lattice centred on the body's centre filling its surface, the surface vertices added as
+// points that carry the fluid's load (the paper's surface MPs, §3.2), its weight less its
+// buoyancy as a body force (the fluid solves for the dynamic pressure; the hydrostatic part of
+// the surface load and the fluid's weight inside balance in an isotropic stress that a nearly
+// incompressible solid hardly feels).
+FreeMpmBody FlowBodies::soft_solid(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
+                                   const Vec3& gravity) const {
+  const double L = scale_.length, stress = scale_.pressure();
+  double edge = 0.0;
+  for (const Tri& t : m.triangles) edge += (m.vertices[t[1]] - m.vertices[t[0]]).norm();
+  edge /= double(m.triangles.size());
+  MpmParams prm;
+  prm.h = b.cell_size > 0.0 ? b.cell_size / L : edge;
+  prm.grid_anchor = b.center / L;
+  prm.flip = b.flip_ratio;
+  prm.cfl = b.cfl;
+  prm.local_damping = b.damping;
+  prm.gravity = net_gravity(gravity, b.density / fluid_density);
+  const double mu0 = 2.0 * (b.c1 + (b.law == "neo_hookean" ? 0.0 : b.c2));
+  const double k = (b.bulk_modulus > 0.0 ? b.bulk_modulus : 1000.0 * mu0) / stress;
+  VolumeMaterial law = MooneyRivlin{b.c1 / stress, b.c2 / stress, k};
+  if (b.law == "neo_hookean") law = NeoHookean{b.c1 / stress, k};
+  const double spacing = b.point_spacing > 0.0 ? b.point_spacing / L : 0.5 * prm.h;
+  const double rho = b.density / fluid_density;
+  MaterialPoints pts = fill_volume(m, spacing, rho, b.center / L);
+  const std::size_t first = add_surface_points(pts, m, 0.5 * spacing);
+  for (std::size_t s = 0; s < pts.size(); ++s)
+    pts.v[s] = (b.velocity + b.angular_velocity.cross(pts.x[s] * L - b.center)) / scale_.velocity;
+  FreeMpmBody f{index, MpmSolver(std::move(pts), law, rho, prm), 0.0, 1.0, LoadRamp{}, first, m.triangles};
   return f;
 }
 
@@ -232,24 +275,25 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
     if (moving_) update(solver, solver.time() + dt);
     return solver.step(dt);
   }
-  if (membranes_) {
-    record_coupling(membranes_->step(solver, dt));
-    return last_coupling_.fluid;
-  }
-  record_coupling(coupling_->step(solver, dt));
-  // Without a contact model a body that comes within wall_gap spacings of the domain boundary ends
-  // the run: closer, the probes of its IB nodes facing the wall (up to one spacing to the node and
-  // two beyond it) leave the fluid, and the ten Cate runs blew up at gaps of 2.0-2.4 spacings.
-  for (int k = 0; k < coupling_->count() && stop_reason_.empty(); ++k) {
-    const FreeRigidBody& f = coupling_->body(k);
-    const Aabb box = bounding_box(bodies_->surfaces()[f.ib_index].vertices);
+  record_coupling(mpm_ ? mpm_->step(solver, dt) : coupling_->step(solver, dt));
+  // Without a contact model a free solid that comes within wall_gap spacings of the domain
+  // boundary ends the run: closer, the probes of its IB nodes facing the wall (up to one spacing
+  // to the node and two beyond it) leave the fluid, and the ten Cate runs blew up at gaps of
+  // 2.0-2.4 spacings. Membranes are left out: a capsule may sit next to a periodic face.
+  std::vector<int> solids;
+  for (int k = 0; coupling_ && k < coupling_->count(); ++k) solids.push_back(coupling_->body(k).ib_index);
+  for (int k = 0; mpm_ && k < mpm_->count(); ++k)
+    if (!mpm_->body(k).is_membrane()) solids.push_back(mpm_->body(k).ib_index);
+  for (int b : solids) {
+    if (!stop_reason_.empty()) break;
+    const Aabb box = bounding_box(bodies_->surfaces()[b].vertices);
+    const Vec3 centre = bodies_->motions()[b].center * scale_.length;
     if ((box.lo.array() - wall_gap_ <= domain_.lo.array()).any() ||
         (box.hi.array() + wall_gap_ >= domain_.hi.array()).any())
       stop_reason_ = fmt::format(
           "stopped: body '{}' came within {:.3g} grid spacings (coupling.wall_gap) of the domain boundary at t = "
           "{:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m; there is no contact model)",
-          names_[f.ib_index], wall_gap_ / h_near_, solver.time() * scale_.time(), f.body.centre()[0] * scale_.length,
-          f.body.centre()[1] * scale_.length, f.body.centre()[2] * scale_.length);
+          names_[b], wall_gap_ / h_near_, solver.time() * scale_.time(), centre[0], centre[1], centre[2]);
   }
   return last_coupling_.fluid;
 }
@@ -263,14 +307,14 @@ void FlowBodies::record_coupling(const CouplingReport& r) {
 }
 
 std::vector<double> FlowBodies::checkpoint() const {
-  if (membranes_) return membranes_->save();
+  if (mpm_) return mpm_->save();
   return coupling_ ? coupling_->save() : std::vector<double>{};
 }
 
 void FlowBodies::restore(const std::vector<double>& data, const fs::path& file) {
-  if (membranes_ && !membranes_->restore(data))
-    throw InputError(fmt::format("checkpoint '{}' does not hold the state of this case's {} membranes", file.string(),
-                                 membranes_->count()));
+  if (mpm_ && !mpm_->restore(data))
+    throw InputError(fmt::format("checkpoint '{}' does not hold the state of this case's {} MPM bodies", file.string(),
+                                 mpm_->count()));
   if (coupling_ && !coupling_->restore(data))
     throw InputError(fmt::format("checkpoint '{}' does not hold the state of this case's {} rigid bodies",
                                  file.string(), coupling_->count()));
@@ -291,10 +335,12 @@ std::vector<std::string> FlowBodies::columns() const {
                           "fy_surface", "fz_surface", "tx_surface", "ty_surface", "tz_surface"})
       c.push_back(fmt::format("{}.{}", n, q));
   for (std::size_t b = 0; b < names_.size(); ++b)
-    if (membrane_of_[b] >= 0)
-      for (const char* q :
-           {"D", "angle_deg", "a1", "a2", "a3", "volume_change", "stretch", "interior_pressure", "pressure_jump"})
+    if (mpm_of_[b] >= 0) {
+      for (const char* q : {"D", "angle_deg", "a1", "a2", "a3", "volume_change", "stretch"})
         c.push_back(fmt::format("{}.{}", names_[b], q));
+      if (mpm_->body(mpm_of_[b]).is_membrane())
+        for (const char* q : {"interior_pressure", "pressure_jump"}) c.push_back(fmt::format("{}.{}", names_[b], q));
+    }
   if (coupled()) c.insert(c.end(), {"coupling_iterations", "coupling_change"});
   return c;
 }
@@ -313,17 +359,17 @@ void FlowBodies::append_values(std::vector<double>& row) const {
     for (int d = 0; d < 3; ++d) row.push_back(sampled ? traction_[b].torque[d] * torque : 0.0);
   }
   for (int b = 0; b < count(); ++b) {
-    if (membrane_of_[b] < 0) continue;
-    const FreeMembrane& m = membranes_->membrane(membrane_of_[b]);
-    const int k = membrane_of_[b];
+    if (mpm_of_[b] < 0) continue;
+    const int k = mpm_of_[b];
+    const FreeMpmBody& m = mpm_->body(k);
     const SurfaceMesh& now = bodies_->surfaces()[b];
     const ShapeMeasures sh = shape_measures(now, deformation_normal_[b]);
-    row.insert(row.end(), {sh.taylor, sh.inclination * 180.0 / M_PI, sh.semi_axes[0] * scale_.length,
-                           sh.semi_axes[1] * scale_.length, sh.semi_axes[2] * scale_.length,
-                           sh.volume / m.target_volume(sample_time_) - 1.0,
-                           mean_vertex_radius(now.vertices) / mean_radius_[b],
-                           membranes_->volume_pressure(k) * scale_.pressure(),
-                           membranes_->pressure_jump(k) * scale_.pressure()});
+    row.insert(row.end(),
+               {sh.taylor, sh.inclination * 180.0 / M_PI, sh.semi_axes[0] * scale_.length,
+                sh.semi_axes[1] * scale_.length, sh.semi_axes[2] * scale_.length,
+                sh.volume / m.target_volume(sample_time_) - 1.0, mean_vertex_radius(now.vertices) / mean_radius_[b]});
+    if (m.is_membrane())
+      row.insert(row.end(), {mpm_->volume_pressure(k) * scale_.pressure(), mpm_->pressure_jump(k) * scale_.pressure()});
   }
   if (coupled()) row.insert(row.end(), {double(last_coupling_.iterations), last_coupling_.interface_change});
 }
@@ -382,12 +428,12 @@ Json FlowBodies::summary() const {
       j["force_surface_N"] = Json::Array{tr.force[0] * force, tr.force[1] * force, tr.force[2] * force};
       j["torque_surface_Nm"] = Json::Array{tr.torque[0] * torque, tr.torque[1] * torque, tr.torque[2] * torque};
     }
-    if (membrane_of_[b] >= 0) {
+    if (mpm_of_[b] >= 0) {
       const ShapeMeasures sh = shape_measures(bodies_->surfaces()[b], deformation_normal_[b]);
       j["taylor_D"] = sh.taylor;
       j["inclination_deg"] = sh.inclination * 180.0 / M_PI;
       j["aspect_ratio"] = sh.aspect_ratio();
-      j["volume_change"] = sh.volume / membranes_->membrane(membrane_of_[b]).volume - 1.0;
+      j["volume_change"] = sh.volume / mpm_->body(mpm_of_[b]).volume - 1.0;
     }
     list.push_back(j);
   }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "coupling/fsi.hpp"
-#include "coupling/membrane_coupling.hpp"
+#include "coupling/mpm_body_coupling.hpp"
 #include "coupling/setup.hpp"
 #include "ib/immersed_bodies.hpp"
 #include "io/vtk.hpp"
@@ -39,9 +39,9 @@ class FlowBodies {
 
   int count() const { return bodies_ ? bodies_->count() : 0; }
   bool moving() const { return moving_; }
-  /// Whether some body is rigid or a membrane: its motion comes from the FSI coupling
-  /// (coupling/fsi.hpp, coupling/membrane_coupling.hpp).
-  bool coupled() const { return coupling_ != nullptr || membranes_ != nullptr; }
+  /// Whether some body is rigid or an MPM body: its motion comes from the FSI coupling
+  /// (coupling/fsi.hpp, coupling/mpm_body_coupling.hpp).
+  bool coupled() const { return coupling_ != nullptr || mpm_ != nullptr; }
   /// Whether the §2.10 volume-flux correction is on (immersed_boundary.volume_flux_correction).
   bool volume_flux_correction() const { return flux_correction_; }
 
@@ -78,8 +78,10 @@ class FlowBodies {
   /// Adds the last ImmersedBodies update to the summary's counters.
   void record_update();
   FreeRigidBody free_body(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density) const;
-  FreeMembrane membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
-                        const Vec3& gravity) const;
+  FreeMpmBody membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
+                       const Vec3& gravity) const;
+  FreeMpmBody soft_solid(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
+                         const Vec3& gravity) const;
   /// The coupling's report of the step and its counters.
   void record_coupling(const CouplingReport& r);
 
@@ -87,8 +89,8 @@ class FlowBodies {
   std::vector<std::string> shapes_;
   std::unique_ptr<ImmersedBodies> bodies_;
   std::unique_ptr<RigidBodyCoupling> coupling_;
-  std::unique_ptr<MembraneCoupling> membranes_;
-  std::vector<int> membrane_of_;         // per body: its index in membranes_, -1 if none
+  std::unique_ptr<MpmBodyCoupling> mpm_;
+  std::vector<int> mpm_of_;              // per body: its index in mpm_, -1 if none
   std::vector<int> deformation_normal_;  // per body: the normal axis of the plane of D
   std::vector<double> mean_radius_;      // per body: mean vertex distance from the centroid at t = 0
   CouplingReport last_coupling_;

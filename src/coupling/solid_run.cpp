@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "coupling/load_ramp.hpp"
 #include "coupling/run_output.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
@@ -26,10 +27,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // Solid-only run: the case has bodies but no [grid] and no [fluid] (e.g. the inflation test, paper
-// §5.1). Each membrane body is an MPM shell under its internal pressure load, ramped linearly over
-// load.ramp_time; one step of time.dt sub-cycles the solid at its stable step. Output: series.csv
-// (pressure and stretch per body), surface.pvd with one .vtp per output step, points.pvd with the
-// material points as .vtu, summary.json. The solid is replicated on every rank; rank 0 writes.
+// §5.1). Each membrane body is an MPM shell under its internal pressure load, ramped over load.ramp_time
+// (smoothly over load.ramp_onset, linearly after); one step of time.dt sub-cycles the solid at its stable step. Output:
+// series.csv (pressure and stretch per body), surface.pvd with one .vtp per output step, points.pvd with the material
+// points as .vtu, summary.json. The solid is replicated on every rank; rank 0 writes.
 class SolidRun {
  public:
   SolidRun(const CaseFile& file, CaseConfig cfg, MPI_Comm comm)
@@ -142,7 +143,7 @@ class SolidRun {
   }
 
   static double pressure_at(const BodyConfig& b, double t) {
-    return b.ramp_time > 0.0 ? b.pressure * std::min(1.0, t / b.ramp_time) : b.pressure;
+    return b.pressure * LoadRamp{b.ramp_time, b.ramp_onset}.fraction(t);
   }
 
   static Vec3 centroid(const std::vector<Vec3>& x) {

@@ -1,7 +1,7 @@
 #pragma once
 // The driver of a solid-only case (bodies, no [grid] and no [fluid]): each
 // membrane body is an MPM shell under its internal pressure load, ramped
-// linearly over load.ramp_time, sub-cycled at its stable step within each
+// over load.ramp_time (coupling/load_ramp.hpp), sub-cycled at its stable step within each
 // time.dt. Writes series.csv, surface.pvd (.vtp), points.pvd (.vtu) and
 // summary.json; the solid is replicated on every rank and rank 0 writes.
 #include <mpi.h>

@@ -114,12 +114,19 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     b.thickness = f.number(at + ".material.thickness");
     b.surface_modulus = f.number(at + ".material.surface_modulus");
     b.cell_size = f.number(at + ".mpm.cell_size");
+    b.point_spacing = f.number(at + ".mpm.point_spacing");
     b.flip_ratio = f.number(at + ".mpm.flip_ratio");
     b.cfl = f.number(at + ".mpm.cfl");
     b.damping = f.number(at + ".mpm.damping");
     b.subcycling = f.boolean(at + ".mpm.subcycling");
     b.pressure = f.number(at + ".load.pressure");
     b.ramp_time = f.number(at + ".load.ramp_time");
+    b.ramp_onset = f.number(at + ".load.ramp_onset");
+    if (b.ramp_onset > b.ramp_time)
+      ck.fail(f.where(at + ".load.ramp_onset"),
+              fmt::format("'{}.load.ramp_onset' = {} s is longer than '{}.load.ramp_time' = {} s: the rate rises "
+                          "over the onset inside the ramp",
+                          at, b.ramp_onset, at, b.ramp_time));
     b.volume_stretch = f.number(at + ".load.volume_stretch");
     for (std::size_t j = 0; j < i; ++j)
       if (c.bodies[j].name == b.name)
@@ -134,11 +141,26 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
                                                   "function; use model = \"prescribed\"",
                                                   at));
     if (!c.solid_only) {  // what a flow run can do with a body so far
-      if (b.model == "mpm_solid")
-        ck.fail(f.where(at + ".model"), fmt::format("'{}.model' = \"{}\": bodies in a flow are \"fixed\", "
-                                                    "\"prescribed\", \"rigid\" or \"membrane\" so far (the "
-                                                    "volumetric MPM coupling is not available yet)",
-                                                    at, b.model));
+      if (b.model == "mpm_solid" && b.two_sided)
+        ck.fail(
+            f.where(at + ".two_sided"),
+            fmt::format("'{}.two_sided' = true: an \"mpm_solid\" body is solid inside, with fluid on one side", at));
+      if ((b.model == "mpm_solid" || b.model == "rigid") && !(b.density > 0.0))
+        ck.fail(f.where(at + ".density"),
+                fmt::format("'{}.density' must be positive for a {} body (its mass and inertia)", at,
+                            b.model == "rigid" ? "rigid" : "\"mpm_solid\""));
+      if (b.model == "mpm_solid" && !(b.c1 > 0.0))
+        ck.fail(f.where(at + ".material.c1"),
+                fmt::format("'{}.material.c1' must be positive for an \"mpm_solid\" body (its shear modulus is "
+                            "2 (c1 + c2))",
+                            at));
+      for (std::size_t j = 0; j < i; ++j)
+        if ((b.model == "rigid" && c.bodies[j].model == "mpm_solid") ||
+            (b.model == "mpm_solid" && c.bodies[j].model == "rigid"))
+          ck.fail(f.where(at + ".model"),
+                  fmt::format("'{}.model' = \"{}\" but body[{}] is \"{}\": rigid and MPM bodies do not share a "
+                              "run so far (one coupling per run)",
+                              at, b.model, j, c.bodies[j].model));
       if (b.model == "membrane" && !b.two_sided)
         ck.fail(
             f.where(at + ".two_sided"),
@@ -157,9 +179,6 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
                 fmt::format("'{}.load.volume_stretch' needs '{}.load.ramp_time' > 0: the fluid inside is pumped in "
                             "over that time",
                             at, at));
-      if (b.model == "rigid" && !(b.density > 0.0))
-        ck.fail(f.where(at + ".density"),
-                fmt::format("'{}.density' must be positive for a rigid body (its mass and inertia)", at));
       if (b.model == "rigid" && (b.velocity_function != std::array<std::string, 3>{} ||
                                  b.angular_velocity_function != std::array<std::string, 3>{}))
         ck.fail(f.where(at + ".velocity_function"),

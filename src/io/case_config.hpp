@@ -116,9 +116,9 @@ struct BodyConfig {
   double density = 0.0;
   std::string law, membrane_model;
   double c1 = 0.0, c2 = 0.0, bulk_modulus = 0.0, thickness = 0.0, surface_modulus = 0.0;
-  double cell_size = 0.0, flip_ratio = 0.99, cfl = 0.2, damping = 0.0;
+  double cell_size = 0.0, point_spacing = 0.0, flip_ratio = 0.99, cfl = 0.2, damping = 0.0;
   bool subcycling = true;
-  double pressure = 0.0, ramp_time = 0.0;
+  double pressure = 0.0, ramp_time = 0.0, ramp_onset = 0.0;
   double volume_stretch = 1.0;  // a membrane in a flow: its enclosed volume grows to volume_stretch^3 times
   /// Prescribed motion, or a body whose motion the coupling integrates (rigid, MPM, membrane).
   bool moving() const;

@@ -332,8 +332,12 @@ std::vector<KeySpec> build_keys() {
   k.push_back(key("body[].load.pressure", T::number, "Pa", "0.0",
                   "Internal pressure on the surface (inflation), reached at `ramp_time`."));
   k.push_back(at_least(key("body[].load.ramp_time", T::number, "s", "0.0",
-                           "Linear ramp of the internal pressure from 0, or of the stretch of `volume_stretch` from 1; "
-                           "0 = applied at once."),
+                           "Ramp of the internal pressure from 0, or of the stretch of `volume_stretch` from 1, "
+                           "linear after `ramp_onset`; 0 = applied at once."),
+                       0.0));
+  k.push_back(at_least(key("body[].load.ramp_onset", T::number, "s", "0.0",
+                           "The ramp's rate rises smoothly from 0 over this time (3u^2 - 2u^3, u = t / onset), at "
+                           "most `ramp_time`; 0 = linear from the start, which starts the body impulsively."),
                        0.0));
   k.push_back(positive(key("body[].load.volume_stretch", T::number, "-", "1.0",
                            "A membrane in a flow: its enclosed volume grows to `volume_stretch`^3 times the initial "

@@ -7,7 +7,7 @@ target_compile_definitions(test_cli PRIVATE HIBMPM_EXE="$<TARGET_FILE:hibmpm_cli
 add_dependencies(test_cli hibmpm_cli)
 # The longer physics runs are a test of their own labelled slow, so that the sanitizer build
 # (which runs the unit label) skips them.
-set(HIBMPM_CLI_SLOW "Cli.FreeSphereInShearSpinsAtHalfTheShearRate")
+set(HIBMPM_CLI_SLOW "Cli.FreeSphereInShearSpinsAtHalfTheShearRate:Cli.SoftSphere*")
 add_test(NAME test_cli COMMAND test_cli --gtest_filter=-${HIBMPM_CLI_SLOW})
 add_test(NAME test_cli_slow COMMAND test_cli --gtest_filter=${HIBMPM_CLI_SLOW})
 set_tests_properties(test_cli test_cli_slow PROPERTIES

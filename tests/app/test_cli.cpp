@@ -532,6 +532,51 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   EXPECT_TRUE(fs::exists(gap / "checkpoint.bin"));
 }
 
+// The shipped soft sphere (a Mooney-Rivlin MPM solid) on a coarse grid: it falls faster every
+// step through the strong coupling, keeps its volume, resumes bit for bit, agrees on two ranks,
+// and stops cleanly near the boundary like a rigid body. 17 x 17 x 33 nodes, MPM cell 5 mm:
+// 9-14 fluid solves per step (on 13 x 13 x 25 the coupling did not converge in 20).
+TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRanks) {
+  const fs::path full = scratch() / "soft_full", part = scratch() / "soft_part", two = scratch() / "soft_two";
+  for (const fs::path& d : {full, part, two}) fs::remove_all(d);
+  const std::string c = shipped("falling_soft_sphere.toml").string();
+  const std::string opts =
+      " --set grid.nodes=[17,17,33] --set body[0].triangles=320 --set body[0].mpm.cell_size=0.005"
+      " --set output.field_every=3 --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+  Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto vz = csv_column(full / "series.csv", "sphere.vz"),
+             dv = csv_column(full / "series.csv", "sphere.volume_change");
+  const auto it = csv_column(full / "series.csv", "coupling_iterations");
+  ASSERT_EQ(vz.size(), 6u);
+  for (std::size_t n = 0; n < vz.size(); ++n) {
+    EXPECT_LT(vz[n], n == 0 ? 0.0 : vz[n - 1]) << n;
+    EXPECT_LT(std::fabs(dv[n]), 1e-2) << n;  // bulk modulus 100 mu0
+    EXPECT_LT(it[n], 20.0) << n;
+  }
+  EXPECT_NE(slurp(full / "summary.json").find("\"unconverged_steps\": 0"), std::string::npos);
+  EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
+
+  expect_resume_matches(c + opts, full, part);
+  for (const char* col : {"sphere.z", "sphere.vz", "sphere.a1", "sphere.volume_change", "coupling_change"})
+    EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
+  EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
+            hibmpm::read_checkpoint(full / "checkpoint.bin").array("rigid_bodies", full));
+
+  r = run("run " + c + " --quiet --out " + two.string() + opts + " --set time.max_steps=6", 2);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto w2 = csv_column(two / "series.csv", "sphere.vz");
+  ASSERT_EQ(w2.size(), vz.size());
+  for (std::size_t n = 0; n < vz.size(); ++n) EXPECT_NEAR(w2[n], vz[n], 1e-10 * std::fabs(vz[n])) << n;
+
+  const fs::path gap = scratch() / "soft_gap";
+  fs::remove_all(gap);
+  r = run("run " + c + " --quiet --out " + gap.string() + opts + " --set time.max_steps=6 --set coupling.wall_gap=20");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(csv_column(gap / "series.csv", "time").size(), 1u);
+  EXPECT_NE(slurp(gap / "summary.json").find("came within 20 grid spacings"), std::string::npos);
+}
+
 // A free, neutrally buoyant sphere in simple shear at Re = 0.1 spins up to half the shear rate
 // (Stokes flow) and stays in place: the coupling's torque is the discrete momentum balance's
 // (docs/immersed-boundary.md, "Torque"). Coarse: d/h 6, to t = 1.5 s (the flow has then
@@ -621,7 +666,14 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
       {sphere + " --set body[0].model=\"rigid\" --set body[0].density=1100.0 --set body[0].two_sided=true",
        "body[0].two_sided"},
       {two.string() + " --set body[1].two_sided=true", "all one-sided or all two-sided"},
-      {sphere + " --set body[0].model=\"mpm_solid\"", "volumetric MPM coupling"},
+      {sphere + " --set body[0].model=\"mpm_solid\"", "body[0].density"},
+      {sphere + " --set body[0].model=\"mpm_solid\" --set body[0].density=1100.0", "body[0].material.c1"},
+      {sphere + " --set body[0].model=\"mpm_solid\" --set body[0].density=1100.0 --set body[0].material.c1=40.0 "
+                "--set body[0].two_sided=true",
+       "solid inside"},
+      {two.string() + " --set body[0].model=\"rigid\" --set body[0].density=1100.0 --set body[1].model=\"mpm_solid\"",
+       "one coupling per run"},
+      {inflating_fsi + " --set body[0].load.ramp_onset=40.0", "body[0].load.ramp_onset"},
       {sphere + " --set body[0].model=\"membrane\" --set body[0].density=1000.0", "set 'body[0].two_sided' = true"},
       {sphere + " --set body[0].model=\"membrane\" --set body[0].two_sided=true", "body[0].density"},
       {sphere + " --set body[0].load.pressure=10.0", "body[0].load.volume_stretch"},

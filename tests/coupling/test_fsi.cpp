@@ -4,16 +4,20 @@
 // IB sphere at d/h = 8 is 1.34 rho_f V, well above the potential-flow 0.56 with these walls (the
 // no-slip reconstruction drags a layer of about one cell along; docs/fsi.md), so the tests
 // measure it on a heavy sphere and check that a light one, which only the strongly coupled
-// scheme can follow, obeys the same balance.
+// scheme can follow, obeys the same balance. The same sphere as a stiff volumetric MPM solid
+// (coupling/mpm_body_coupling.hpp) must fall as the rigid one, heavy and nearly neutrally buoyant.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "coupling/fsi.hpp"
+#include "coupling/mpm_body_coupling.hpp"
 #include "fluid/verification.hpp"
 #include "grid/generators.hpp"
 #include "grid/petsc.hpp"
+#include "solid/shape_measures.hpp"
 
 namespace hibmpm {
 namespace {
@@ -48,48 +52,99 @@ struct Release {
 // Sphere of radius 0.5 at rest in the middle of the box [-1.5, 1.5]^3 (no-slip walls, 25^3
 // nodes, d/h = 8), gravity -z, Re = 100 on the radius-free units, released at t = 0 and followed
 // for 6 steps of 0.02. No momentum dissipation: the cell Reynolds number stays below 1.
-Release release_sphere(double density_ratio, CouplingScheme scheme) {
-  const int n = 25;
+constexpr int kNodes = 25, kSteps = 6;
+constexpr double kDt = 0.02;
+
+struct ReleaseBox {
+  verification::FlowCase c;
+  SurfaceMesh sphere = icosphere(8, 0.5);
+  std::unique_ptr<ImmersedBodies> ib{};
+};
+
+ReleaseBox release_box() {
+  const int n = kNodes;
   const GridRecipe r =
       cartesian_grid({n - 1, n - 1, n - 1}, Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), {false, false, false});
-  const double dt = 0.02;
   FluidParams p = verification::lid_cavity_params(100.0);
   p.eps4_momentum = 0.0;
   p.multigrid_levels = 3;
-  p.beta = std::pow(1.5 / dt, 2);
+  p.beta = std::pow(1.5 / kDt, 2);
   p.tol_residual_abs = 0.0;
   p.tol_residual_rel = 1e-4;
   p.tol_divergence = 1e-6;
   p.tol_update = 1e-8;
   p.ib_volume_flux_correction = true;
-  verification::FlowCase c = verification::make_flow_case(
-      PETSC_COMM_WORLD, r, p, BoundaryConditions::all(r.layout.periodic, BoundaryKind::no_slip));
-  const SurfaceMesh sphere = icosphere(8, 0.5);
+  ReleaseBox box{verification::make_flow_case(PETSC_COMM_WORLD, r, p,
+                                              BoundaryConditions::all(r.layout.periodic, BoundaryKind::no_slip))};
   ImmersedBodiesOptions opt;
   opt.search_radius = 2.0 * 3.0 / (n - 1);
   opt.reconstruction.profile = ReconstructionOptions::Profile::quadratic;
   opt.reconstruction.require_all_fluid = false;
-  ImmersedBodies ib(*c.grid, {sphere}, std::vector<PrescribedMotion>(1), opt);
-  const double volume = enclosed_volume(sphere.vertices, sphere.triangles);
-  FreeRigidBody body{0, RigidBody(sphere, solid_mass_properties(sphere, density_ratio)), volume, 0.5};
-  CouplingOptions copt;
-  copt.scheme = scheme;
-  copt.tolerance = 1e-4;
-  RigidBodyCoupling fsi(ib, {body}, Vec3(0, 0, -1), copt);
+  box.ib = std::make_unique<ImmersedBodies>(*box.c.grid, std::vector<SurfaceMesh>{box.sphere},
+                                            std::vector<PrescribedMotion>(1), opt);
+  return box;
+}
+
+// Places the coupled body, starts the fluid at rest and runs the steps.
+template <class Coupling>
+void release(ReleaseBox& box, Coupling& fsi, Release& out) {
   fsi.place_bodies();
-  ib.update(*c.solver, 0.0);
-  verification::set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
-  Release out;
-  out.steps = 6;
+  box.ib->update(*box.c.solver, 0.0);
+  verification::set_initial(box.c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
+  out.steps = kSteps;
   for (int s = 1; s <= out.steps; ++s) {
-    const CouplingReport rep = fsi.step(*c.solver, dt);
+    const CouplingReport rep = fsi.step(*box.c.solver, kDt);
     out.fluid_solves += rep.iterations;
     out.converged = out.converged && rep.converged;
     out.max_change = std::max(out.max_change, rep.interface_change);
   }
+}
+
+CouplingOptions coupling_options(CouplingScheme scheme) {
+  CouplingOptions copt;
+  copt.scheme = scheme;
+  copt.tolerance = 1e-4;
+  return copt;
+}
+
+Release release_sphere(double density_ratio, CouplingScheme scheme) {
+  ReleaseBox box = release_box();
+  const double volume = enclosed_volume(box.sphere.vertices, box.sphere.triangles);
+  FreeRigidBody body{0, RigidBody(box.sphere, solid_mass_properties(box.sphere, density_ratio)), volume, 0.5};
+  RigidBodyCoupling fsi(*box.ib, {body}, Vec3(0, 0, -1), coupling_options(scheme));
+  Release out;
+  release(box, fsi, out);
   out.mass = fsi.body(0).body.mass();
   out.weight = (out.mass - volume) * 1.0;
-  out.acceleration = -fsi.body(0).body.velocity()[2] / (out.steps * dt);
+  out.acceleration = -fsi.body(0).body.velocity()[2] / (out.steps * kDt);
+  return out;
+}
+
+// The same sphere as a volumetric MPM solid (coupling/mpm_body_coupling.hpp): points at half of
+// its background cell h = 0.1, the surface vertices as surface points, neo-Hookean of shear
+// modulus mu0 and bulk modulus 10 mu0, its net weight a body force.
+Release release_mpm_sphere(double density_ratio, double mu0, CouplingScheme scheme, double* aspect = nullptr) {
+  ReleaseBox box = release_box();
+  MpmParams prm;
+  prm.h = 0.1;
+  prm.gravity = net_gravity(Vec3(0, 0, -1), density_ratio);
+  MaterialPoints pts = fill_volume(box.sphere, 0.05, density_ratio);
+  const std::size_t first = add_surface_points(pts, box.sphere, 0.025);
+  FreeMpmBody body{0,
+                   MpmSolver(pts, NeoHookean{0.5 * mu0, 10.0 * mu0}, density_ratio, prm),
+                   0.0,
+                   1.0,
+                   LoadRamp{},
+                   first,
+                   box.sphere.triangles};
+  MpmBodyCoupling fsi(*box.ib, {body}, coupling_options(scheme));
+  Release out;
+  release(box, fsi, out);
+  const MaterialPoints& p = fsi.body(0).solid.points();
+  out.mass = total_mass(p);
+  out.weight = out.mass * (1.0 - 1.0 / density_ratio);
+  out.acceleration = -linear_momentum(p)[2] / out.mass / (out.steps * kDt);
+  if (aspect) *aspect = shape_measures(fsi.body(0).surface()).aspect_ratio();
   return out;
 }
 
@@ -124,6 +179,40 @@ TEST(RigidBodyCoupling, StrongCouplingLiftsALightSphereByTheSameAddedMass) {
   std::printf("discrete added mass %.4f = %.3f rho_f V; fluid solves per step: heavy %.2f, light %.2f\n", added_mass,
               added_mass / (light.mass / 0.3), double(heavy.fluid_solves) / heavy.steps,
               double(light.fluid_solves) / light.steps);
+}
+
+// A stiff MPM sphere (mu0 = 2000 rho_f U^2: its strain under the net weight about 1e-4) falls
+// like the rigid sphere of the same density: the vertex loads of the momentum balance carry the
+// same force, distributed over the surface points, and the solid's grid carries it to its mass
+// (measured: accelerations 0.015 % apart, 3.7 fluid solves per step).
+TEST(MpmBodyCoupling, AStiffMpmSphereFallsLikeTheRigidOne) {
+  const Release& rigid = heavy_strong();
+  double aspect = 0.0;
+  const Release mpm = release_mpm_sphere(8.0, 2000.0, CouplingScheme::strong, &aspect);
+  EXPECT_TRUE(mpm.converged);
+  EXPECT_LE(mpm.max_change, 1e-4);
+  EXPECT_NEAR(mpm.mass / rigid.mass, 1.0, 0.01);
+  EXPECT_NEAR(mpm.acceleration / rigid.acceleration, 1.0, 0.005)
+      << mpm.acceleration << " vs rigid " << rigid.acceleration;
+  EXPECT_LT(aspect - 1.0, 1e-3);
+  std::printf("MPM sphere: acceleration %.5f (rigid %.5f), aspect ratio %.6f, fluid solves per step %.2f\n",
+              mpm.acceleration, rigid.acceleration, aspect, double(mpm.fluid_solves) / mpm.steps);
+}
+
+// Near neutral buoyancy (the ten Cate and soft spheres' 1.17 rho_f): the discrete added mass
+// exceeds the body's, so only the strong scheme can follow; on the vertex loads of the MPM body
+// it converges to the rigid sphere's fall (measured: 0.13 % apart, 6 fluid solves per step
+// against the rigid wrench's 2.5).
+TEST(MpmBodyCoupling, ANearlyNeutrallyBuoyantStiffSphereFollowsTheRigidOneWithStrongCoupling) {
+  const Release rigid = release_sphere(1.17, CouplingScheme::strong);
+  const Release mpm = release_mpm_sphere(1.17, 2000.0, CouplingScheme::strong);
+  EXPECT_TRUE(rigid.converged);
+  EXPECT_TRUE(mpm.converged);
+  EXPECT_LE(mpm.max_change, 1e-4);
+  EXPECT_NEAR(mpm.acceleration / rigid.acceleration, 1.0, 0.005)
+      << mpm.acceleration << " vs rigid " << rigid.acceleration;
+  std::printf("rho_s / rho_f 1.17: MPM %.5f, rigid %.5f; fluid solves per step %.2f (rigid %.2f)\n", mpm.acceleration,
+              rigid.acceleration, double(mpm.fluid_solves) / mpm.steps, double(rigid.fluid_solves) / rigid.steps);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Membranes in the flow (coupling/membrane_coupling.hpp): a Mooney-Rivlin sphere held at an
+// Membranes in the flow (coupling/mpm_body_coupling.hpp): a Mooney-Rivlin sphere held at an
 // equibiaxial stretch lambda in fluid at rest, inside and outside, in a closed box. Its elastic
 // tension pulls inwards; the fluid inside cannot leave, so the membrane stays where it is and the
 // interior pressure of the volume constraint must carry the Laplace jump 2 T(lambda) / r of the
@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "coupling/membrane_coupling.hpp"
+#include "coupling/mpm_body_coupling.hpp"
 #include "fluid/verification.hpp"
 #include "grid/generators.hpp"
 #include "grid/petsc.hpp"
@@ -65,8 +65,8 @@ Held hold_a_stretched_membrane(CouplingScheme scheme) {
   ImmersedBodies ib(*c.grid, {placed}, std::vector<PrescribedMotion>(1), o);
   CouplingOptions copt;
   copt.scheme = scheme;
-  MembraneCoupling coupling(ib, {FreeMembrane{0, membrane, 0.0}}, copt);
-  coupling.place_membranes();
+  MpmBodyCoupling coupling(ib, {FreeMpmBody{0, membrane}}, copt);
+  coupling.place_bodies();
   ib.update(*c.solver, 0.0);
   vf::set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
   for (int step = 0; step < 4; ++step) {
@@ -77,7 +77,7 @@ Held hold_a_stretched_membrane(CouplingScheme scheme) {
   h.pressure = coupling.volume_pressure(0);
   h.laplace = 2.0 * law.equibiaxial_tension(lambda) / r;
   const SurfaceMesh& now = ib.surfaces()[0];
-  h.volume_change = std::abs(enclosed_volume(now.vertices, now.triangles) / coupling.membrane(0).volume - 1.0);
+  h.volume_change = std::abs(enclosed_volume(now.vertices, now.triangles) / coupling.body(0).volume - 1.0);
   for (const Vec3& x : now.vertices) h.radius_change = std::max(h.radius_change, std::abs(x.norm() / r - 1.0));
   for_each(c.grid->owned(), [&](int i, int j, int k) {
     const FlowState& q = c.solver->state();
@@ -88,7 +88,7 @@ Held hold_a_stretched_membrane(CouplingScheme scheme) {
   return h;
 }
 
-TEST(MembraneCoupling, AStretchedMembraneHoldsTheLaplacePressureOfItsTension) {
+TEST(MpmBodyCoupling, AStretchedMembraneHoldsTheLaplacePressureOfItsTension) {
   for (CouplingScheme scheme : {CouplingScheme::explicit_staggered, CouplingScheme::strong}) {
     const Held h = hold_a_stretched_membrane(scheme);
     std::printf("scheme %d: interior pressure %.6g, Laplace %.6g (%+.3f %%), volume %.2e, radius %.2e, speed %.2e\n",
@@ -132,8 +132,8 @@ Inflated inflate_through_the_fluid(double areal, const CouplingOptions& opt) {
   MpmSolver membrane(reference, law, areal * kR0, MembraneModel::Triangles, mp);
   const ImmersedBodiesOptions o = two_sided_options();
   ImmersedBodies ib(*c.grid, {reference}, std::vector<PrescribedMotion>(1), o);
-  MembraneCoupling coupling(ib, {FreeMembrane{0, membrane, 0.0, kStretch, kRamp}}, opt);
-  coupling.place_membranes();
+  MpmBodyCoupling coupling(ib, {FreeMpmBody{0, membrane, 0.0, kStretch, LoadRamp{kRamp}}}, opt);
+  coupling.place_bodies();
   ib.update(*c.solver, 0.0);
   vf::set_initial(c, [](const Vec3&) { return std::array<double, 4>{0.0, 0.0, 0.0, 0.0}; });
   Inflated f;
@@ -147,7 +147,7 @@ Inflated inflate_through_the_fluid(double areal, const CouplingOptions& opt) {
   f.lambda = mean_vertex_radius(now.vertices) / mean_vertex_radius(reference.vertices);
   f.laplace = 2.0 * law.equibiaxial_tension(f.lambda) / (f.lambda * kR0);
   f.jump = coupling.pressure_jump(0);
-  f.volume_error = std::abs(enclosed_volume(now.vertices, now.triangles) / coupling.membrane(0).target_volume(kRamp) - 1.0);
+  f.volume_error = std::abs(enclosed_volume(now.vertices, now.triangles) / coupling.body(0).target_volume(kRamp) - 1.0);
   for_each(c.grid->owned(), [&](int i, int j, int k) {
     const Vec3 x = c.grid->x(i, j, k);
     const double r = x.norm();
@@ -165,7 +165,7 @@ Inflated inflate_through_the_fluid(double areal, const CouplingOptions& opt) {
   return f;
 }
 
-TEST(MembraneCoupling, AMembraneInflatedThroughTheFluidCarriesTheLaplaceJumpOfItsStretch) {
+TEST(MpmBodyCoupling, AMembraneInflatedThroughTheFluidCarriesTheLaplaceJumpOfItsStretch) {
   CouplingOptions opt;
   opt.scheme = CouplingScheme::explicit_staggered;
   // rho_s h0 = 40 rho_f r0: the explicit scheme's stable side (docs/fsi.md, "Membranes").
@@ -180,7 +180,7 @@ TEST(MembraneCoupling, AMembraneInflatedThroughTheFluidCarriesTheLaplaceJumpOfIt
 
 // A membrane as light as the fluid it encloses (rho_s h0 = rho_f r0): the explicit scheme
 // folds it, the strong one with IQN-ILS inflates it.
-TEST(MembraneCoupling, TheStrongSchemeWithQuasiNewtonInflatesAMembraneTheExplicitOneFolds) {
+TEST(MpmBodyCoupling, TheStrongSchemeWithQuasiNewtonInflatesAMembraneTheExplicitOneFolds) {
   CouplingOptions explicit_opt;
   explicit_opt.scheme = CouplingScheme::explicit_staggered;
   EXPECT_THROW(inflate_through_the_fluid(1.0, explicit_opt), NumericalError);
