@@ -534,8 +534,8 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
 
 // The shipped soft sphere (a Mooney-Rivlin MPM solid) on a coarse grid: it falls faster every
 // step through the strong coupling, keeps its volume, resumes bit for bit, agrees on two ranks,
-// and stops cleanly near the boundary like a rigid body. 17 x 17 x 33 nodes, MPM cell 5 mm:
-// 9-14 fluid solves per step (on 13 x 13 x 25 the coupling did not converge in 20).
+// and stops cleanly near the boundary like a rigid body. 17 x 17 x 33 nodes, MPM cell 5 mm (with
+// FLIP 0.99: 9-14 fluid solves per step; on 13 x 13 x 25 the coupling did not converge in 20).
 TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRanks) {
   const fs::path full = scratch() / "soft_full", part = scratch() / "soft_part", two = scratch() / "soft_two";
   for (const fs::path& d : {full, part, two}) fs::remove_all(d);
