@@ -62,6 +62,22 @@ double spacing_near(const Grid& g, const Aabb& box) {
   return h;
 }
 
+// The MPM settings of an MPM body in reference units: its background cell (mpm.cell_size, or
+// the mean edge of its surface m, already in reference units), anchored at its centre.
+MpmParams mpm_params(const BodyConfig& b, const SurfaceMesh& m, double length, const Vec3& net_weight) {
+  double edge = 0.0;
+  for (const Tri& t : m.triangles) edge += (m.vertices[t[1]] - m.vertices[t[0]]).norm();
+  edge /= double(m.triangles.size());
+  MpmParams prm;
+  prm.h = b.cell_size > 0.0 ? b.cell_size / length : edge;
+  prm.grid_anchor = b.center / length;
+  prm.flip = b.flip_ratio;
+  prm.cfl = b.cfl;
+  prm.local_damping = b.damping;
+  prm.gravity = net_weight;
+  return prm;
+}
+
 }  // namespace
 
 CaseBodies case_bodies(const CaseFile& f, const CaseConfig& c, const Aabb& domain) {
@@ -194,16 +210,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
 FreeMpmBody FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
                                  const Vec3& gravity) const {
   const double L = scale_.length, stress = scale_.pressure() * L;  // membrane forces per length
-  double edge = 0.0;
-  for (const Tri& t : m.triangles) edge += (m.vertices[t[1]] - m.vertices[t[0]]).norm();
-  edge /= double(m.triangles.size());
-  MpmParams prm;
-  prm.h = b.cell_size > 0.0 ? b.cell_size / L : edge;
-  prm.grid_anchor = b.center / L;
-  prm.flip = b.flip_ratio;
-  prm.cfl = b.cfl;
-  prm.local_damping = b.damping;
-  prm.gravity = net_gravity(gravity, b.density / fluid_density);
+  const MpmParams prm = mpm_params(b, m, L, net_gravity(gravity, b.density / fluid_density));
   MembraneLaw law = MembraneMooneyRivlin{b.c1 * b.thickness / stress, b.c2 * b.thickness / stress, 1.0};
   if (b.law == "neo_hookean") law = MembraneNeoHookean{b.surface_modulus / stress};
   const MembraneModel model = b.membrane_model == "edge" ? MembraneModel::Edges : MembraneModel::Triangles;
@@ -222,16 +229,7 @@ FreeMpmBody FlowBodies::membrane(const BodyConfig& b, int index, const SurfaceMe
 FreeMpmBody FlowBodies::soft_solid(const BodyConfig& b, int index, const SurfaceMesh& m, double fluid_density,
                                    const Vec3& gravity) const {
   const double L = scale_.length, stress = scale_.pressure();
-  double edge = 0.0;
-  for (const Tri& t : m.triangles) edge += (m.vertices[t[1]] - m.vertices[t[0]]).norm();
-  edge /= double(m.triangles.size());
-  MpmParams prm;
-  prm.h = b.cell_size > 0.0 ? b.cell_size / L : edge;
-  prm.grid_anchor = b.center / L;
-  prm.flip = b.flip_ratio;
-  prm.cfl = b.cfl;
-  prm.local_damping = b.damping;
-  prm.gravity = net_gravity(gravity, b.density / fluid_density);
+  const MpmParams prm = mpm_params(b, m, L, net_gravity(gravity, b.density / fluid_density));
   const double mu0 = 2.0 * (b.c1 + (b.law == "neo_hookean" ? 0.0 : b.c2));
   const double k = (b.bulk_modulus > 0.0 ? b.bulk_modulus : 1000.0 * mu0) / stress;
   VolumeMaterial law = MooneyRivlin{b.c1 / stress, b.c2 / stress, k};
