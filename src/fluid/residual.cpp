@@ -39,9 +39,11 @@ struct FluxInputs {
 // Face fluxes of n consecutive faces of direction L whose lower nodes start at
 // offset o0 (i contiguous), written to f[c][0..n). Rect: the grid is
 // rectilinear (Metrics::rectilinear), so S^l = S^l_l e_l and g^{rl} = 0 for
-// r != l: the same fluxes with the vanishing terms left out.
-template <int L, bool Rect>
-void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* const closure[5]) {
+// r != l: the same fluxes with the vanishing terms left out. Open: every face
+// has closure code 0 (the full third difference, second difference on), so the
+// stencil rows are constants and no per-face lookup is needed.
+template <int L, bool Rect, bool Open>
+void face_run(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* const closure[5]) {
   constexpr int A = (L + 1) % 3, B = (L + 2) % 3;
   const std::ptrdiff_t s = in.stride[L], sa = in.stride[A], sb = in.stride[B];
   const double* __restrict P = in.q[0] + o0;
@@ -59,19 +61,21 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
   // second difference acts, looked up per face before the loop below. A byte in that loop
   // would make GCC choose 64 lanes (one zmm of bytes), and rows shorter than 64 faces would
   // then run the scalar loop.
-  const std::uint8_t* __restrict code = in.code[L] + o0;
   double* __restrict c0 = closure[0];
   double* __restrict c1 = closure[1];
   double* __restrict c2 = closure[2];
   double* __restrict c3 = closure[3];
   double* __restrict second = closure[4];
-  for (int i = 0; i < n; ++i) {
-    const double* row = kDissipationStencil[code[i]];
-    c0[i] = row[0];
-    c1[i] = row[1];
-    c2[i] = row[2];
-    c3[i] = row[3];
-    second[i] = code[i] == 3 ? 0.0 : 1.0;  // off through walls
+  if constexpr (!Open) {
+    const std::uint8_t* __restrict code = in.code[L] + o0;
+    for (int i = 0; i < n; ++i) {
+      const double* row = kDissipationStencil[code[i]];
+      c0[i] = row[0];
+      c1[i] = row[1];
+      c2[i] = row[2];
+      c3[i] = row[3];
+      second[i] = code[i] == 3 ? 0.0 : 1.0;  // off through walls
+    }
   }
   double* __restrict fp = f[0];
   double* __restrict fu = f[1];
@@ -94,7 +98,13 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     }
     // NUMERICS §1.5.1: spectral radius |U| + sqrt(U^2 + beta |S|^2) at the face
     const double lam = std::fabs(uf) + std::sqrt(uf * uf + beta * s2);
-    auto delta3 = [&](const double* Y) { return c0[i] * Y[i - s] + c1[i] * Y[i] + c2[i] * Y[i1] + c3[i] * Y[i1 + s]; };
+    auto delta3 = [&](const double* Y) {
+      if constexpr (Open)
+        return kDissipationStencil[0][0] * Y[i - s] + kDissipationStencil[0][1] * Y[i] +
+               kDissipationStencil[0][2] * Y[i1] + kDissipationStencil[0][3] * Y[i1 + s];
+      else
+        return c0[i] * Y[i - s] + c1[i] * Y[i] + c2[i] * Y[i1] + c3[i] * Y[i1 + s];
+    };
     // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
     auto viscous = [&](const double* Y) {
       double d = Gl[i] * (Y[i1] - Y[i]);
@@ -106,7 +116,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     };
     const double dm = e4m * lam;
     // Second-difference dissipation (coarse multigrid levels): -eps2 lambda (X_{p+1} - X_p), off through walls.
-    const double d2 = e2 * lam * second[i];
+    const double d2 = Open ? e2 * lam : e2 * lam * second[i];
     auto momentum = [&](const double* Y, double vm) {
       return vm * uf - viscous(Y) + dm * delta3(Y) - d2 * (Y[i1] - Y[i]);
     };
@@ -122,6 +132,24 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     fu[i] = fx;
     fv[i] = fy;
     fw[i] = fz;
+  }
+}
+
+// face_run over the n faces from o0, split into the runs of open faces (code 0, most of
+// them) and the runs of closed ones next to walls and bodies.
+template <int L, bool Rect>
+void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* const closure[5]) {
+  const std::uint8_t* code = in.code[L] + o0;
+  for (int i = 0; i < n;) {
+    const bool open = code[i] == 0;
+    int end = i + 1;
+    while (end < n && (code[end] == 0) == open) ++end;
+    double* const run[4] = {f[0] + i, f[1] + i, f[2] + i, f[3] + i};
+    if (open)
+      face_run<L, Rect, true>(in, o0 + i, end - i, run, closure);
+    else
+      face_run<L, Rect, false>(in, o0 + i, end - i, run, closure);
+    i = end;
   }
 }
 
