@@ -43,38 +43,65 @@ double mean_over(const Curve& c, double from, double to) {
   return n > 0 ? s / n : std::nan("");
 }
 
-constexpr double kShearRate = 75.0;             // of cases/capsule_G0.05.toml (1/s)
+constexpr double kShearRate = 75.0;                       // of cases/capsule_G*.toml (1/s)
 constexpr double kViscousScale = 1.2e-3 * 75.0 * 3.3e-6;  // mu gamma a (N/m): E h = this / G
 
+// A shipped capsule case and what its full row changes.
+struct CapsuleSetup {
+  std::string case_file;
+  double end_quick, end_full;  // gamma t
+  std::vector<std::string> full_overrides;
+  std::string quick_grid, full_grid;
+};
+
+// G = 0.05 and the sweep. Quick: the shipped case (d/h 10, walls at 3 a) to gamma t = 4. Full: d/h 14
+// and walls at 5 a (on d/h 10 they change D by 1.2 % from 4 a to 5 a, and about 0.7 % remain beyond),
+// 2420 triangles, to gamma t = 6, the membrane twice as heavy (the explicit coupling's limit scales
+// with the membrane mass over the load's response distance, about h / 2).
+const CapsuleSetup kNearlySpherical{
+    "capsule_G0.05.toml",
+    4.0,
+    6.0,
+    {"grid.nodes=[56,71,56]", "grid.lo=[-13.2e-6,-16.5e-6,-13.2e-6]", "grid.hi=[13.2e-6,16.5e-6,13.2e-6]",
+     "boundary.ymin.velocity=[-1.2375e-3,0.0,0.0]", "boundary.ymax.velocity=[1.2375e-3,0.0,0.0]",
+     "body[0].triangles=2420", "body[0].density=5.876e7", "solver.beta=20000.0"},
+    "40x31x30 (d/h 10, walls at 3 a), 1280 triangles",
+    "56x71x56 (d/h 14, walls at 5 a), 2420 triangles"};
+
+// G = 5 (cases/capsule_G5.toml): the capsule thins to two spacings at d/h 10, where the quick grid
+// stops at gamma t = 2; the full row has d/h 15 (three spacings at that thickness) to gamma t = 3,
+// with the full G = 0.05 row's triangles, membrane mass and beta.
+const CapsuleSetup kStronglyDeformed{
+    "capsule_G5.toml",
+    2.0,
+    3.0,
+    {"grid.nodes=[90,46,45]", "body[0].triangles=2420", "body[0].density=5.876e7", "solver.beta=20000.0"},
+    "60x31x30 (d/h 10, walls at 3 a, period 12 a), 1280 triangles",
+    "90x46x45 (d/h 15, walls at 3 a, period 12 a), 2420 triangles"};
+
 struct CapsuleRun {
-  Curve computed;  // gamma t, D
+  Curve computed;                            // gamma t, D
+  std::vector<double> angles;                // inclination (degrees) at the same times
   double D = 0.0, angle = 0.0, drift = 0.0;  // over the last unit of gamma t; largest |V / V0 - 1|
   ShippedRun run;
   std::string grid;
 };
 
-// The shipped capsule at capillary number G (the case's own 0.0495 if G = 0) into ctx.dir / subdir.
-// Quick: the shipped case (d/h 10, walls at 3 a) to gamma t = 4. Full: d/h 14 and walls at 5 a
-// (on d/h 10 they change D by 1.2 % from 4 a to 5 a, and about 0.7 % remain beyond), 2420
-// triangles, to gamma t = 6, the membrane twice as heavy (the explicit coupling's limit scales
-// with the membrane mass over the load's response distance, about h / 2).
-CapsuleRun run_capsule_at(const ValidationContext& ctx, double G, const std::string& subdir) {
+// A shipped capsule at capillary number G (the case's own if G = 0) into ctx.dir / subdir.
+CapsuleRun run_capsule_at(const ValidationContext& ctx, const CapsuleSetup& setup, double G,
+                          const std::string& subdir) {
   const bool full = ctx.mode == ValidationMode::full;
-  const double end = full ? 6.0 : 4.0;
+  const double end = full ? setup.end_full : setup.end_quick;
   std::vector<std::string> overrides = {fmt::format("time.end={:.6g}", end / kShearRate)};
   if (G > 0.0) overrides.push_back(fmt::format("body[0].material.surface_modulus={:.8g}", kViscousScale / G));
-  if (full)
-    overrides.insert(
-        overrides.end(),
-        {"grid.nodes=[56,71,56]", "grid.lo=[-13.2e-6,-16.5e-6,-13.2e-6]", "grid.hi=[13.2e-6,16.5e-6,13.2e-6]",
-         "boundary.ymin.velocity=[-1.2375e-3,0.0,0.0]", "boundary.ymax.velocity=[1.2375e-3,0.0,0.0]",
-         "body[0].triangles=2420", "body[0].density=5.876e7", "solver.beta=20000.0"});
+  if (full) overrides.insert(overrides.end(), setup.full_overrides.begin(), setup.full_overrides.end());
   CapsuleRun c;
-  c.run = run_shipped_case(ctx, "capsule_G0.05.toml", overrides, subdir);
+  c.run = run_shipped_case(ctx, setup.case_file, overrides, subdir);
   const auto sim =
       read_csv_columns(c.run.dir / "series.csv", {"time", "capsule.D", "capsule.angle_deg", "capsule.volume_change"});
   for (std::size_t n = 0; n < sim[0].size(); ++n)
     c.computed.t.push_back(kShearRate * sim[0][n]), c.computed.D.push_back(sim[1][n]);
+  c.angles = sim[2];
   const double t_end = c.computed.t.empty() ? 0.0 : c.computed.t.back();
   // The steady value: the mean over the last unit of gamma t (the references are flat there).
   c.D = mean_over(c.computed, t_end - 1.0, t_end);
@@ -84,10 +111,8 @@ CapsuleRun run_capsule_at(const ValidationContext& ctx, double G, const std::str
     if (c.computed.t[n] >= t_end - 1.0) c.angle += sim[2][n], ++in_window;
   }
   c.angle /= std::max(in_window, 1);
-  c.grid = fmt::format(
-      "{}, gamma t = {:.2f}, {} steps, {:.0f} s wall",
-      full ? "56x71x56 (d/h 14, walls at 5 a), 2420 triangles" : "40x31x30 (d/h 10, walls at 3 a), 1280 triangles",
-      t_end, c.computed.t.size(), c.run.wall_seconds);
+  c.grid = fmt::format("{}, gamma t = {:.2f}, {} steps, {:.0f} s wall", full ? setup.full_grid : setup.quick_grid,
+                       t_end, c.computed.t.size(), c.run.wall_seconds);
   return c;
 }
 
@@ -98,13 +123,21 @@ void write_curve(const std::filesystem::path& path, const std::string& label, co
   for (std::size_t n = 0; n < c.t.size(); ++n) f << fmt::format("{:.6g},{:.8g}\n", c.t[n], c.D[n]);
 }
 
+// The capsule's section in the shear plane (z = its centroid) at the start, half way and at the end.
+bool plot_capsule_profiles(const ValidationContext& ctx, const CapsuleRun& c, const std::string& title) {
+  return run_plot_script("plot_shapes.py",
+                         {(ctx.dir / "profiles.png").string(), title + ", shear plane",
+                          (c.run.dir / "surface.pvd").string(), "--normal", "z", "--unit", "um", "--time-scale",
+                          fmt::format("{:g}", kShearRate), "--time-label", "shear rate t", "--time-unit", ""});
+}
+
 // The late-time value of Doddi & Bagchi (2008) at G: the mean of their record over gamma t >= 3.
 Curve doddi_bagchi(double G) { return reference_curve(fmt::format("DoddiBagchi2008_D_vs_t_G{:g}_sparse.csv", G)); }
 
 ValidationResult run_capsule(const ValidationContext& ctx) {
   ValidationResult r;
   const bool full = ctx.mode == ValidationMode::full;
-  const CapsuleRun c = run_capsule_at(ctx, 0.0, "run");
+  const CapsuleRun c = run_capsule_at(ctx, kNearlySpherical, 0.0, "run");
   const Curve db = doddi_bagchi(0.05);
   const Curve rp = reference_curve("RamanujanPozrikidis1998_D_vs_t_G0.05.csv");
   const double D_db = mean_over(db, 3.0, 1e9), D_rp = mean_over(rp, 3.0, 1e9);
@@ -121,6 +154,7 @@ ValidationResult run_capsule(const ValidationContext& ctx) {
                         {(ctx.dir / "taylor_D.png").string(), "Capsule in shear, G = 0.05", "--panel", out.string(),
                          "--ref", ref.string(), "--ylabel", "Taylor parameter D"}))
       r.plots.push_back("taylor_D.png");
+    if (plot_capsule_profiles(ctx, c, "Capsule at G = 0.05")) r.plots.push_back("profiles.png");
   }
   r.notes = fmt::format(
       "Neo-Hookean capsule (E h = 6e-6 N/m, a = 3.3 um, mu = 1.2e-3 Pa s, shear rate 75/s: G = 0.0495) in the "
@@ -142,7 +176,7 @@ ValidationResult run_capsule_sweep(const ValidationContext& ctx) {
   std::vector<std::string> plot = {(ctx.dir / "taylor_D.png").string(), "Capsules in shear"};
   for (double G : {0.0125, 0.025, 0.1, 0.2}) {
     const std::string tag = fmt::format("G{:g}", G);
-    const CapsuleRun c = run_capsule_at(ctx, G, tag);
+    const CapsuleRun c = run_capsule_at(ctx, kNearlySpherical, G, tag);
     const Curve db = doddi_bagchi(G);
     const double D_db = mean_over(db, 3.0, 1e9);
     const double err = std::fabs(c.D / D_db - 1.0);
@@ -171,6 +205,39 @@ ValidationResult run_capsule_sweep(const ValidationContext& ctx) {
   return r;
 }
 
+// The capsule at G = 5 (paper Section 5.4, its Figure 15): no published record to compare with, so
+// D(t), the inclination and the shape are reported.
+ValidationResult run_capsule_G5(const ValidationContext& ctx) {
+  ValidationResult r;
+  const CapsuleRun c = run_capsule_at(ctx, kStronglyDeformed, 0.0, "run");
+  const std::size_t n = c.computed.t.size();
+  const double D_end = n > 0 ? c.computed.D.back() : std::nan("");
+  const double angle_end = n > 0 ? c.angles.back() : std::nan("");
+  r.rows.push_back({"D_end", D_end, std::nullopt, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"D_max", n > 0 ? *std::max_element(c.computed.D.begin(), c.computed.D.end()) : std::nan(""),
+                    std::nullopt, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"inclination_deg_end", angle_end, std::nullopt, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"volume_drift", c.drift, 0.0, std::nullopt, Sense::at_most, c.grid});
+  if (mpi_rank(ctx.comm) == 0) {
+    const auto D = ctx.dir / "taylor_D.csv", angle = ctx.dir / "inclination.csv";
+    write_curve(D, "hibmpm", c.computed);
+    write_curve(angle, "hibmpm", Curve{c.computed.t, c.angles});
+    if (run_plot_script("plot_profiles.py", {(ctx.dir / "taylor_D.png").string(), "Capsule in shear, G = 5", "--panel",
+                                             D.string(), "--ylabel", "Taylor parameter D", "--panel", angle.string(),
+                                             "--ylabel", "inclination (degrees)"}))
+      r.plots.push_back("taylor_D.png");
+    if (plot_capsule_profiles(ctx, c, "Capsule at G = 5")) r.plots.push_back("profiles.png");
+  }
+  r.notes = fmt::format(
+      "The capsule of capsule_G0.05 with E h = 6e-8 N/m (G = 4.95; the paper reaches it with a shear rate "
+      "of 7500/s, which would also raise the capsule Reynolds number and the membrane's inertia 100-fold), in a "
+      "period of 12 a (cases/capsule_G5.toml). The paper shows the shape (its Figure 15) and D(t) as a line "
+      "without a reference: every row is reported. D_end and inclination_deg_end at the last step, D_max over "
+      "the run.{}",
+      c.run.failure.empty() ? "" : " The run stopped: " + c.run.failure);
+  return r;
+}
+
 const bool registered_capsule = register_validation(
     {"capsule_G0.05",
      "Initially spherical neo-Hookean capsule in simple shear at G = 0.05 (paper Section 5.4): steady Taylor "
@@ -181,6 +248,11 @@ const bool registered_capsule_sweep = register_validation(
      "The capsule in shear at G = 0.0125, 0.025, 0.1 and 0.2: steady Taylor parameters against Doddi & Bagchi "
      "(2008).",
      run_capsule_sweep});
+const bool registered_capsule_G5 = register_validation(
+    {"capsule_G5",
+     "The capsule in shear at G = 5 (paper Section 5.4, Figure 15): Taylor parameter, inclination and the shape "
+     "in the shear plane over time, reported.",
+     run_capsule_G5});
 
 }  // namespace
 }  // namespace hibmpm

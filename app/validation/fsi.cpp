@@ -9,7 +9,6 @@
 #include <fstream>
 #include <vector>
 
-#include "coupling/flow_bodies.hpp"
 #include "grid/petsc.hpp"
 #include "util/errors.hpp"
 #include "validation.hpp"
@@ -156,14 +155,9 @@ ValidationResult run_falling_soft_sphere(const ValidationContext& ctx) {
                                              "--panel", speeds.string(), "--ylabel", "settling speed -u_z (m/s)"}))
       r.plots.push_back("settling.png");
     // The soft sphere's section in the x-z plane at the start, half way and at the end.
-    const long long last = (long long)s[0].size();
-    std::vector<std::string> shapes{(ctx.dir / "shapes.png").string(), "Soft sphere, section y = centroid"};
-    for (long long step : {0LL, last / 2 / 10 * 10, last / 10 * 10}) {
-      const auto vtp = FlowBodies::surface_file(soft.dir, "sphere", step);
-      if (std::filesystem::exists(vtp))
-        shapes.push_back(fmt::format("t {:.2f} s={}", step == 0 ? 0.0 : s[0][std::size_t(step) - 1], vtp.string()));
-    }
-    if (shapes.size() > 3 && run_plot_script("plot_shapes.py", shapes)) r.plots.push_back("shapes.png");
+    if (run_plot_script("plot_shapes.py", {(ctx.dir / "shapes.png").string(), "Soft sphere, section y = centroid",
+                                           (soft.dir / "surface.pvd").string(), "--body", "sphere"}))
+      r.plots.push_back("shapes.png");
   }
   r.notes = fmt::format(
       "The ten Cate sphere (d = 15 mm, rho_s = 1120 kg/m^3) in the E4 fluid (rho = 960 kg/m^3, mu = 0.058 Pa s) "

@@ -382,6 +382,17 @@ int read_back(const fs::path& data, const std::string& expect) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// tools/plot_shapes.py on a run's surface.pvd (as the validation rows call it); 0 when it wrote
+// a PNG.
+int plot_shapes(const fs::path& run_dir, const fs::path& png, const std::string& options) {
+  fs::remove(png);
+  const std::string cmd = "/usr/bin/python3 " + (fs::path(HIBMPM_SOURCE_DIR) / "tools/plot_shapes.py").string() + " " +
+                          png.string() + " sections " + (run_dir / "surface.pvd").string() + " " + options;
+  const int status = std::system(cmd.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return fs::exists(png) && fs::file_size(png) > 0 ? 0 : 1;
+}
+
 // A 320-triangle sphere surface with every array the run writes, all finite.
 const char* const kSurfaceArrays = R"({"points": 162, "cells": 320,
     "point_data": {"velocity": {"components": 3}},
@@ -448,12 +459,10 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
   EXPECT_EQ(csv_column(part / "series.csv", "sphere.fx"), csv_column(full / "series.csv", "sphere.fx"));
 }
 
-// A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
-// its net weight, with every strongly coupled step converged, and a resumed run continues bit
-// for bit (fluid, body state and force history); on two ranks it follows the same trajectory.
 // The shipped capsule on a coarse grid (d/h 5, 320 triangles): the membrane coupling runs
 // from the case file, the capsule starts to stretch, its volume holds, the surface output
-// reads back, and a run stopped at step 3 and resumed matches the uninterrupted one bit for bit.
+// reads back and plots as sections, and a run stopped at step 3 and resumed matches the
+// uninterrupted one bit for bit.
 TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
   const fs::path full = scratch() / "capsule_full", part = scratch() / "capsule_part";
   fs::remove_all(full);
@@ -471,11 +480,19 @@ TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
   EXPECT_GT(D.back(), 0.03);  // 0.046 here, 0.041 on the shipped grid at gamma t = 0.3
   for (double v : dV) EXPECT_LT(std::fabs(v), 1e-8);
   EXPECT_EQ(read_back(full / "surfaces/capsule_000006.vtp", kSurfaceArrays), 0);
+  EXPECT_EQ(
+      plot_shapes(full, full / "profiles.png",
+                  "--body capsule --normal z --unit um --time-scale 75 --time-label 'shear rate t' --time-unit ''"),
+      0);
+  EXPECT_NE(plot_shapes(full, full / "none.png", "--body no_such_body"), 0);
   expect_resume_matches(c + opts, full, part);
   for (const char* col : {"capsule.D", "capsule.interior_pressure", "capsule.fx"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
 }
 
+// A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
+// its net weight, with every strongly coupled step converged, and a resumed run continues bit
+// for bit (fluid, body state and force history); on two ranks it follows the same trajectory.
 TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRanks) {
   const fs::path full = scratch() / "settling_full", part = scratch() / "settling_part";
   fs::remove_all(full);
