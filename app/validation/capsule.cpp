@@ -221,7 +221,10 @@ ValidationResult run_capsule_G5(const ValidationContext& ctx) {
   if (mpi_rank(ctx.comm) == 0) {
     const auto D = ctx.dir / "taylor_D.csv", angle = ctx.dir / "inclination.csv";
     write_curve(D, "hibmpm", c.computed);
-    write_curve(angle, "hibmpm", Curve{c.computed.t, c.angles});
+    Curve inclination;  // where the shape has an axis: the angle of a sphere is arbitrary
+    for (std::size_t k = 0; k < n; ++k)
+      if (c.computed.D[k] > 1e-3) inclination.t.push_back(c.computed.t[k]), inclination.D.push_back(c.angles[k]);
+    write_curve(angle, "hibmpm", inclination);
     if (run_plot_script("plot_profiles.py", {(ctx.dir / "taylor_D.png").string(), "Capsule in shear, G = 5", "--panel",
                                              D.string(), "--ylabel", "Taylor parameter D", "--panel", angle.string(),
                                              "--ylabel", "inclination (degrees)"}))
