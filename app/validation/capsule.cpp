@@ -70,14 +70,14 @@ const CapsuleSetup kNearlySpherical{
 
 // G = 5 (cases/capsule_G5.toml): the capsule thins to two spacings at d/h 10, where the quick grid
 // stops at gamma t = 2; the full row has d/h 15 (three spacings at that thickness) to gamma t = 3,
-// with the full G = 0.05 row's triangles, membrane mass and beta.
-const CapsuleSetup kStronglyDeformed{
-    "capsule_G5.toml",
-    2.0,
-    3.0,
-    {"grid.nodes=[90,46,45]", "body[0].triangles=2420", "body[0].density=5.876e7", "solver.beta=20000.0"},
-    "60x31x30 (d/h 10, walls at 3 a, period 12 a), 1280 triangles",
-    "90x46x45 (d/h 15, walls at 3 a, period 12 a), 2420 triangles"};
+// with the full G = 0.05 row's triangles and beta but the quick row's membrane mass (at this G the
+// mass sets how fast D grows).
+const CapsuleSetup kStronglyDeformed{"capsule_G5.toml",
+                                     2.0,
+                                     3.0,
+                                     {"grid.nodes=[90,46,45]", "body[0].triangles=2420", "solver.beta=20000.0"},
+                                     "60x31x30 (d/h 10, walls at 3 a, period 12 a), 1280 triangles",
+                                     "90x46x45 (d/h 15, walls at 3 a, period 12 a), 2420 triangles"};
 
 struct CapsuleRun {
   Curve computed;                            // gamma t, D
@@ -205,29 +205,53 @@ ValidationResult run_capsule_sweep(const ValidationContext& ctx) {
   return r;
 }
 
-// The capsule at G = 5 (paper Section 5.4, its Figure 15): no published record to compare with, so
-// D(t), the inclination and the shape are reported.
+// The limit G -> infinity without membrane mass, at viscosity ratio 1: no interface force, so the
+// shear u = gamma y e_x is undisturbed and the capsule is a material surface carried by it,
+// x -> F x with F = I + s e_x e_y, s = gamma t. B = F F^T has the eigenvalues m +- r (m = 1 + s^2/2,
+// r = s sqrt(1 + s^2/4), product 1), so the section's axes are sqrt(m +- r) and
+// D = (m + r - 1) / (m + r + 1); the long axis is inclined at atan2(2, s) / 2 to the flow.
+double passive_D(double s) {
+  const double big = 1.0 + 0.5 * s * s + s * std::sqrt(1.0 + 0.25 * s * s);
+  return (big - 1.0) / (big + 1.0);
+}
+double passive_inclination_deg(double s) {
+  return 0.5 * std::atan2(2.0, s) * 180.0 / std::acos(-1.0);
+}
+
+// The capsule at G = 5 (paper Section 5.4, its Figure 15): no published record to compare with. D(t),
+// the inclination and the shape are reported, beside the passive limit the capsule tends to as G grows.
 ValidationResult run_capsule_G5(const ValidationContext& ctx) {
   ValidationResult r;
   const CapsuleRun c = run_capsule_at(ctx, kStronglyDeformed, 0.0, "run");
   const std::size_t n = c.computed.t.size();
+  const double t_end = n > 0 ? c.computed.t.back() : 0.0;
   const double D_end = n > 0 ? c.computed.D.back() : std::nan("");
   const double angle_end = n > 0 ? c.angles.back() : std::nan("");
-  r.rows.push_back({"D_end", D_end, std::nullopt, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back({"D_end", D_end, passive_D(t_end), std::nullopt, Sense::at_most, c.grid});
   r.rows.push_back({"D_max", n > 0 ? *std::max_element(c.computed.D.begin(), c.computed.D.end()) : std::nan(""),
                     std::nullopt, std::nullopt, Sense::at_most, c.grid});
-  r.rows.push_back({"inclination_deg_end", angle_end, std::nullopt, std::nullopt, Sense::at_most, c.grid});
+  r.rows.push_back(
+      {"inclination_deg_end", angle_end, passive_inclination_deg(t_end), std::nullopt, Sense::at_most, c.grid});
   r.rows.push_back({"volume_drift", c.drift, 0.0, std::nullopt, Sense::at_most, c.grid});
   if (mpi_rank(ctx.comm) == 0) {
     const auto D = ctx.dir / "taylor_D.csv", angle = ctx.dir / "inclination.csv";
+    const auto D_passive = ctx.dir / "passive_D.csv", angle_passive = ctx.dir / "passive_inclination.csv";
     write_curve(D, "hibmpm", c.computed);
     Curve inclination;  // where the shape has an axis: the angle of a sphere is arbitrary
     for (std::size_t k = 0; k < n; ++k)
       if (c.computed.D[k] > 1e-3) inclination.t.push_back(c.computed.t[k]), inclination.D.push_back(c.angles[k]);
     write_curve(angle, "hibmpm", inclination);
-    if (run_plot_script("plot_profiles.py", {(ctx.dir / "taylor_D.png").string(), "Capsule in shear, G = 5", "--panel",
-                                             D.string(), "--ylabel", "Taylor parameter D", "--panel", angle.string(),
-                                             "--ylabel", "inclination (degrees)"}))
+    Curve limit_D, limit_angle;
+    for (double s = 0.1; s <= t_end + 1e-9; s += 0.1) {
+      limit_D.t.push_back(s), limit_D.D.push_back(passive_D(s));
+      limit_angle.t.push_back(s), limit_angle.D.push_back(passive_inclination_deg(s));
+    }
+    write_curve(D_passive, "passive limit (no stiffness or mass)", limit_D);
+    write_curve(angle_passive, "passive limit (no stiffness or mass)", limit_angle);
+    if (run_plot_script("plot_profiles.py",
+                        {(ctx.dir / "taylor_D.png").string(), "Capsule in shear, G = 5", "--panel", D.string(), "--ref",
+                         D_passive.string(), "--ylabel", "Taylor parameter D", "--panel", angle.string(), "--ref",
+                         angle_passive.string(), "--ylabel", "inclination (degrees)"}))
       r.plots.push_back("taylor_D.png");
     if (plot_capsule_profiles(ctx, c, "Capsule at G = 5")) r.plots.push_back("profiles.png");
   }
@@ -236,7 +260,9 @@ ValidationResult run_capsule_G5(const ValidationContext& ctx) {
       "of 7500/s, which would also raise the capsule Reynolds number and the membrane's inertia 100-fold), in a "
       "period of 12 a (cases/capsule_G5.toml). The paper shows the shape (its Figure 15) and D(t) as a line "
       "without a reference: every row is reported. D_end and inclination_deg_end at the last step, D_max over "
-      "the run.{}",
+      "the run; their references are the limit of a massless capsule without stiffness, a material surface "
+      "carried by the undisturbed shear (at G = 5 the elastic tension is a few per cent of the viscous stress, "
+      "so that is where the capsule tends; the artificial membrane mass holds it back).{}",
       c.run.failure.empty() ? "" : " The run stopped: " + c.run.failure);
   return r;
 }

@@ -148,6 +148,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
     names_.push_back(c.bodies[b].name);
     shapes_.push_back(c.bodies[b].shape);
     deformation_normal_.push_back(c.bodies[b].deformation_normal);
+    start_with_flow_.push_back(c.bodies[b].start_with_flow);
     SurfaceMesh m = bodies.surfaces[b].mesh;
     for (Vec3& x : m.vertices) x /= s.length;
     mean_radius_.push_back(mean_vertex_radius(m.vertices));
@@ -202,6 +203,11 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   if (free.empty()) return;
   coupling_ = std::make_unique<RigidBodyCoupling>(*bodies_, std::move(free), g, copt);
   coupling_->place_bodies();
+}
+
+void FlowBodies::start_with_flow(const std::function<Vec3(const Vec3&)>& u) {
+  for (int k = 0; mpm_ && k < mpm_->count(); ++k)
+    if (start_with_flow_[std::size_t(mpm_->body(k).ib_index)]) mpm_->set_velocity(k, u);
 }
 
 // A membrane in reference units (fluid density 1, length and speed of the run): its vertices

@@ -6,6 +6,7 @@
 // tractions, SI), one .vtp per body and field output step, and the summary. Reference units inside, SI outside, as the
 // rest of the run.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +62,9 @@ class FlowBodies {
   /// Forces of every body from the solver's current state: the discrete momentum balance
   /// (ImmersedBodies::momentum_wrenches) and the surface tractions. Collective.
   void sample(const FluidSolver& solver);
+  /// The MPM bodies with body[].start_with_flow take the initial flow's velocity u(x) at their
+  /// points (reference units), and are placed with it.
+  void start_with_flow(const std::function<Vec3(const Vec3&)>& u);
 
   /// series.csv columns and the values of the last sample (SI).
   std::vector<std::string> columns() const;
@@ -92,6 +96,7 @@ class FlowBodies {
   std::unique_ptr<MpmBodyCoupling> mpm_;
   std::vector<int> mpm_of_;              // per body: its index in mpm_, -1 if none
   std::vector<int> deformation_normal_;  // per body: the normal axis of the plane of D
+  std::vector<bool> start_with_flow_;    // per body: body[].start_with_flow
   std::vector<double> mean_radius_;      // per body: mean vertex distance from the centroid at t = 0
   CouplingReport last_coupling_;
   long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;

@@ -145,6 +145,12 @@ void MpmBodyCoupling::place_bodies() {
   place(bodies_, 0.0);
 }
 
+void MpmBodyCoupling::set_velocity(int k, const std::function<Vec3(const Vec3&)>& u) {
+  MaterialPoints& p = bodies_.at(std::size_t(k)).solid.points();
+  for (std::size_t i = 0; i < p.size(); ++i) p.v[i] = u(p.x[i]);
+  place_bodies();
+}
+
 std::vector<double> MpmBodyCoupling::fluid_loads(const FluidSolver& solver) {
   std::size_t at = 0;
   for (const FreeMpmBody& m : bodies_) {

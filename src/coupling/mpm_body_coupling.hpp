@@ -14,6 +14,7 @@
 // fluid resists a change of the enclosed volume. The level is the Lagrange multiplier of the
 // volume: every membrane step solves (secant iterations) for the uniform interior pressure Pi
 // that keeps the enclosed volume of the moved surface at its initial value.
+#include <functional>
 #include <vector>
 
 #include "coupling/fsi.hpp"
@@ -65,6 +66,9 @@ class MpmBodyCoupling {
 
   /// Places the bodies at their current state (call before the first update of ib).
   void place_bodies();
+  /// Body k's points take the velocity u(x) at their positions (an initial condition), and the
+  /// body is placed with it.
+  void set_velocity(int k, const std::function<Vec3(const Vec3&)>& u);
   /// One coupled physical step of size dt (like RigidBodyCoupling::step).
   CouplingReport step(FluidSolver& solver, double dt);
 

@@ -240,16 +240,20 @@ class Run {
       range[1] = std::min(range[1], -grid_->x(i, j, k)[d]);
     });
     MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_DOUBLE, MPI_MIN, comm_);
+    auto shear = [&](const Vec3& x) {
+      const double s = (x[d] - range[0]) / (-range[1] - range[0]);
+      return Vec3(lo + s * (hi - lo));
+    };
     FlowState& q = solver_->state();
     for_each(grid_->owned(), [&](int i, int j, int k) {
-      const double s = (grid_->x(i, j, k)[d] - range[0]) / (-range[1] - range[0]);
-      const Vec3 u = lo + s * (hi - lo);
+      const Vec3 u = shear(grid_->x(i, j, k));
       q.p(i, j, k) = 0.0;
       q.u(i, j, k) = u[0];
       q.v(i, j, k) = u[1];
       q.w(i, j, k) = u[2];
     });
     q.exchange();
+    bodies_->start_with_flow(shear);
   }
 
   // A left-handed or folded grid gives non-positive dual-cell volumes: refuse it.

@@ -91,6 +91,7 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     b.velocity = f.vec3(at + ".velocity");
     b.angular_velocity = f.vec3(at + ".angular_velocity");
     b.two_sided = f.boolean(at + ".two_sided");
+    b.start_with_flow = f.boolean(at + ".start_with_flow");
     b.deformation_normal = int(f.string(at + ".deformation_normal")[0] - 'x');
     for (auto [key, out] : {std::pair{".velocity_function", &b.velocity_function},
                             std::pair{".angular_velocity_function", &b.angular_velocity_function}}) {
@@ -390,6 +391,18 @@ CaseConfig build_case_config(const CaseFile& f) {
     ck.fail(f.where("fluid.initial"),
             "fluid.initial = \"wall_shear\" needs two facing boundaries of kind "
             "\"moving_wall\" (e.g. boundary.ymin and boundary.ymax)");
+  for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+    const BodyConfig& b = c.bodies[i];
+    const std::string at = fmt::format("body[{}]", i);
+    if (!b.start_with_flow) continue;
+    if (b.model != "membrane" && b.model != "mpm_solid")
+      ck.fail(f.where(at + ".start_with_flow"),
+              fmt::format("'{}.start_with_flow' sets the velocity of an MPM body's points; '{}' is \"{}\"", at, at,
+                          b.model));
+    else if (!c.fluid.initial_wall_shear)
+      ck.fail(f.where(at + ".start_with_flow"),
+              fmt::format("'{}.start_with_flow' needs an initial flow: fluid.initial = \"wall_shear\"", at));
+  }
   SolverConfig& s = c.solver;
   s.pseudo_scheme = f.string("solver.pseudo_scheme");
   s.time_scheme = f.string("solver.time_scheme");

@@ -112,6 +112,7 @@ struct BodyConfig {
   Vec3 velocity = Vec3::Zero(), angular_velocity = Vec3::Zero();
   std::array<std::string, 3> velocity_function, angular_velocity_function;  // "" = the constant
   bool two_sided = false;
+  bool start_with_flow = false;  // an MPM body's points start with the initial flow's velocity
   int deformation_normal = 2;  // axis (0, 1, 2) normal to the plane of a membrane's D and angle
   double density = 0.0;
   std::string law, membrane_model;

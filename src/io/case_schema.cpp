@@ -277,6 +277,10 @@ std::vector<KeySpec> build_keys() {
                   "Fluid on both sides of the surface (membranes, capsules): each side reconstructed from its own "
                   "side, the fluid inside a closed region of its own. `fixed`, `prescribed` and `membrane` bodies "
                   "(a membrane in a flow must be two-sided); all bodies of a run or none."));
+  k.push_back(key("body[].start_with_flow", T::boolean, "-", "false",
+                  "A `membrane` or `mpm_solid` whose points start with the velocity of the initial flow at their "
+                  "positions (`fluid.initial = \"wall_shear\"`), as a body without inertia would, instead of "
+                  "`velocity`: an artificial membrane mass then does not have to catch up with the flow first."));
   k.push_back(one_of(key("body[].deformation_normal", T::string, "-", "\"z\"",
                          "Normal of the plane of the deformation monitors of a `membrane` (`D`, `angle_deg`): the "
                          "shear plane of a capsule in u = gamma y e_x is `z`."),

@@ -485,6 +485,16 @@ TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
                   "--body capsule --normal z --unit um --time-scale 75 --time-label 'shear rate t' --time-unit ''"),
       0);
   EXPECT_NE(plot_shapes(full, full / "none.png", "--body no_such_body"), 0);
+  // Started with the shear's velocity, the membrane need not catch up with the flow first: it
+  // deforms faster from the first step.
+  const fs::path carried = scratch() / "capsule_carried";
+  fs::remove_all(carried);
+  r = run("run " + c + " --quiet --out " + carried.string() + opts +
+          " --set time.max_steps=2 --set body[0].start_with_flow=true");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto D_carried = csv_column(carried / "series.csv", "capsule.D");
+  ASSERT_EQ(D_carried.size(), 2u);
+  EXPECT_GT(D_carried[1], 1.5 * D[1]);
   expect_resume_matches(c + opts, full, part);
   for (const char* col : {"capsule.D", "capsule.interior_pressure", "capsule.fx"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
@@ -700,6 +710,8 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
       {shipped("inflating_sphere.toml").string() + " --set body[0].load.volume_stretch=1.2",
        "solid-only run is inflated by"},
       {sphere + " --set fluid.initial=\"wall_shear\"", "fluid.initial"},
+      {sphere + " --set body[0].start_with_flow=true", "'body[0]' is \"fixed\""},
+      {inflating_fsi + " --set body[0].start_with_flow=true", "needs an initial flow"},
       {sphere + " --set body[0].velocity=[0.01,0.0,0.0]", "use model = \"prescribed\""},
       {sphere + " --set body[0].model=\"prescribed\" --set body[0].velocity=[0.01,0.0,0.0]", "time.steady"},
       {sphere + " --set body[0].center=[0.148,0.0,0.0]", "not inside the domain"},
