@@ -68,12 +68,11 @@ const CapsuleSetup kNearlySpherical{
     "40x31x30 (d/h 10, walls at 3 a), 1280 triangles",
     "56x71x56 (d/h 14, walls at 5 a), 2420 triangles"};
 
-// G = 5 (cases/capsule_G5.toml): the capsule thins to two spacings at d/h 10, where the quick grid
-// stops at gamma t = 2; the full row has d/h 15 (three spacings at that thickness) to gamma t = 3,
-// with the full G = 0.05 row's triangles and beta but the quick row's membrane mass (at this G the
-// mass sets how fast D grows).
+// G = 5 (cases/capsule_G5.toml): the capsule thins to 2.3 spacings at d/h 10, where the quick grid
+// stops at gamma t = 1.75; the full row has d/h 15 (3.4 spacings at that thickness) to gamma t = 3,
+// with the full G = 0.05 row's triangles and beta, and the quick row's membrane mass.
 const CapsuleSetup kStronglyDeformed{"capsule_G5.toml",
-                                     2.0,
+                                     1.75,
                                      3.0,
                                      {"grid.nodes=[90,46,45]", "body[0].triangles=2420", "solver.beta=20000.0"},
                                      "60x31x30 (d/h 10, walls at 3 a, period 12 a), 1280 triangles",
@@ -262,7 +261,8 @@ ValidationResult run_capsule_G5(const ValidationContext& ctx) {
       "without a reference: every row is reported. D_end and inclination_deg_end at the last step, D_max over "
       "the run; their references are the limit of a massless capsule without stiffness, a material surface "
       "carried by the undisturbed shear (at G = 5 the elastic tension is a few per cent of the viscous stress, "
-      "so that is where the capsule tends; the artificial membrane mass holds it back).{}",
+      "so that is where the capsule tends). The membrane starts with the shear's velocity (start_with_flow): "
+      "started at rest, its artificial mass would hold D back by a third at gamma t = 1.{}",
       c.run.failure.empty() ? "" : " The run stopped: " + c.run.failure);
   return r;
 }
