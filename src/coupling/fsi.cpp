@@ -70,6 +70,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
   const bool extrapolate = solver.params().extrapolate_guess;
   aitken_.restart();
   quasi_newton_.restart();
+  double first_residual = 0.0;  // every sub-iteration's fluid solve ends at the accuracy of the first
   for (int k = 0; k < opt_.max_iterations; ++k) {
     s.trial(w, dt);
     if (k == 0) {
@@ -81,12 +82,13 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
       ib.update_again(solver, t1);
     }
     try {
-      rep.fluid = solver.step(dt);
+      rep.fluid = solver.step(dt, first_residual);
     } catch (...) {
       solver.params().extrapolate_guess = extrapolate;
       throw;
     }
     solver.params().extrapolate_guess = extrapolate;
+    if (k == 0) first_residual = rep.fluid.residual0;
     rep.iterations = k + 1;
     const std::vector<double> w_new = s.load(solver);
     std::vector<double> r(w.size());

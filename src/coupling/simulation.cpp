@@ -80,6 +80,7 @@ FluidParams solver_params(const CaseConfig& c, const Scaling& s) {
   p.tol_divergence = c.solver.div_tol;
   p.tol_residual_rel = c.solver.rel_tol;
   p.tol_residual_abs = c.solver.abs_tol;
+  p.tol_update = c.solver.update_tol;
   return p;
 }
 

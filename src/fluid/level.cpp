@@ -104,7 +104,10 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
             const double adt = alpha * dt[i];
             x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
           }
-          if (stage == 3)
+          // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
+          // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
+          // times smaller than div_tol.
+          if (stage == 3 && c > 0)
             for (int i = 0; i < n; ++i) upd = std::max(upd, fl[i] * std::fabs(x[i] - x0[i]));
         }
       }

@@ -35,7 +35,7 @@ struct FluidParams {
   double tol_divergence = 1e-4;            // ||div v||_inf
   double tol_residual_rel = 1e-3;          // ||R*_v||_inf / ||R*_v||_inf(m=1)
   double tol_residual_abs = 1e-6;          // ||R*_v / V||_inf absolute alternative
-  double tol_update = 1e-6;                // ||Q^{m+1} - Q^m||_inf
+  double tol_update = 1e-6;                // ||v^{m+1} - v^m||_inf, velocity only
   double blowup_factor = 1e8;              // residual growth over its first value that counts as divergence
 };
 

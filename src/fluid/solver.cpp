@@ -106,7 +106,8 @@ void FluidSolver::check_finite(const Norms& n, double first, int iteration) cons
       params_.cfl, params_.vnn, params_.eps4_continuity, params_.eps4_momentum));
 }
 
-StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop) {
+StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
+                                       double reference_residual) {
   StepReport rep;
   double update = 0.0;
   int m = 0;
@@ -119,9 +120,10 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
     rep.update = update;
     rep.pseudo_iterations = m;
     check_finite(n, rep.residual0, m);
-    const bool res_ok = pb.steady ? (n.residual <= relative_drop * rep.residual0 || n.residual < params_.tol_residual_abs)
-                                  : (n.residual <= params_.tol_residual_rel * rep.residual0 ||
-                                     n.residual < params_.tol_residual_abs);
+    const double reference = reference_residual > 0.0 ? reference_residual : rep.residual0;
+    const bool res_ok =
+        pb.steady ? (n.residual <= relative_drop * rep.residual0 || n.residual < params_.tol_residual_abs)
+                  : (n.residual <= params_.tol_residual_rel * reference || n.residual < params_.tol_residual_abs);
     const bool div_ok = n.divergence < params_.tol_divergence;
     const bool upd_ok = pb.steady || update < params_.tol_update;
     rep.converged = res_ok && div_ok && upd_ok;
@@ -137,7 +139,7 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
   }
 }
 
-StepReport FluidSolver::step(double dt) {
+StepReport FluidSolver::step(double dt, double reference_residual) {
   if (!(dt > 0.0)) throw InputError("FluidSolver::step: dt must be positive");
   const PseudoProblem pb{bdf_coefficients(dt, have_nm1_ ? dt_prev_ : 0.0), false, have_nm1_};
   fine_.begin_step(bcs_);
@@ -155,7 +157,7 @@ StepReport FluidSolver::step(double dt) {
     }
   }
   fine_.apply_boundaries(bcs_, pb);
-  const StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0);
+  const StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
   fine_.qnm1.copy_from(fine_.qn);
   fine_.qn.copy_from(fine_.q);
   have_nm1_ = true;

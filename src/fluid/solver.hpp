@@ -20,7 +20,7 @@ struct StepReport {
   double residual = 0.0;      // ||R*_v / V||_inf at the last iterate (momentum)
   double residual0 = 0.0;     // the same at the first iterate
   double divergence = 0.0;    // ||div v||_inf = ||R_p / (beta V)||_inf
-  double update = 0.0;        // ||Q^{m+1} - Q^m||_inf of the last iteration
+  double update = 0.0;        // ||v^{m+1} - v^m||_inf of the last iteration (velocity)
   bool converged = false;
 };
 
@@ -66,9 +66,12 @@ class FluidSolver {
   void initialize();
 
   /// One physical step of size dt, pseudo-iterated to convergence (§1.7).
+  /// reference_residual > 0: the momentum test is relative to it instead of to this solve's
+  /// first residual. A coupling sub-iteration that restarts from the last iterate starts
+  /// close to convergence, and a drop relative to its own start would over-solve it.
   /// Throws NumericalError on NaN/Inf or residual blow-up, and StepInterrupted (state back at
   /// level n, nothing else changed) when the interrupt check says so.
-  StepReport step(double dt);
+  StepReport step(double dt, double reference_residual = 0.0);
 
   /// Asked (collectively) before every pseudo iteration of a physical step, so that a stop
   /// request does not wait for a step that may take minutes. Empty: never.
@@ -101,7 +104,8 @@ class FluidSolver {
     double residual = 0.0, divergence = 0.0;
     Int3 where{0, 0, 0};
   };
-  StepReport pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop);
+  StepReport pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
+                            double reference_residual = 0.0);
   Norms residual_norms(const FlowState& r) const;
   void check_finite(const Norms& n, double first, int iteration) const;
 

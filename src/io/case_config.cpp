@@ -418,6 +418,7 @@ CaseConfig build_case_config(const CaseFile& f) {
   s.rel_tol = f.number("solver.rel_tol");
   s.abs_tol = f.number("solver.abs_tol");
   s.div_tol = f.number("solver.div_tol");
+  s.update_tol = f.number("solver.update_tol");
   c.time = {f.boolean("time.steady"), f.number("time.dt"), f.number("time.end"), f.integer("time.max_steps")};
   if (!c.time.steady && c.time.dt > c.time.end)
     ck.fail(f.where("time.dt"), fmt::format("'time.dt' ({} s) exceeds 'time.end' ({} s)", c.time.dt, c.time.end));

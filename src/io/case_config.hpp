@@ -62,7 +62,7 @@ struct SolverConfig {
   int multigrid_levels = 1;
   std::string multigrid_cycle;
   int max_pseudo_iterations = 0;
-  double rel_tol = 0.0, abs_tol = 0.0, div_tol = 0.0;
+  double rel_tol = 0.0, abs_tol = 0.0, div_tol = 0.0, update_tol = 0.0;
 };
 
 struct ImmersedBoundaryConfig {

@@ -169,6 +169,9 @@ std::vector<KeySpec> build_keys() {
                            "Momentum residual relative to the first pseudo iteration of the step.")));
   k.push_back(positive(key("solver.abs_tol", T::number, "-", "1e-6", "Absolute momentum residual, reference units.")));
   k.push_back(positive(key("solver.div_tol", T::number, "-", "1e-4", "Largest |div v|, reference units.")));
+  k.push_back(positive(key("solver.update_tol", T::number, "-", "1e-6",
+                           "Largest velocity change of the last pseudo iteration, reference units (unsteady "
+                           "steps; the pressure's change is bounded through `div_tol`).")));
   k.push_back(one_of(key("solver.time_scheme", T::string, "-", "\"bdf2\"",
                          "Physical-time discretisation: `bdf2` (BDF1 on the first step) or `bdf1`."),
                      {"bdf2", "bdf1"}));

@@ -79,5 +79,51 @@ TEST_P(FluidCavityRanks, RankCountDoesNotChangeTheResult) {
 
 INSTANTIATE_TEST_SUITE_P(SingleGridAndMultigrid, FluidCavityRanks, ::testing::Values(12, 17));
 
+// A coupling sub-iteration re-solves the step from the last iterate. With the first solve's
+// residual as the reference of the momentum test it stops at the accuracy that solve reached;
+// without it, the relative test would take another factor rel_tol off an already small residual.
+TEST(FluidCavity, AStepRestartedFromItsIterateStopsAtTheFirstSolvesAccuracy) {
+  FluidParams p = vf::lid_cavity_params(100.0);
+  p.max_pseudo_iterations = 400;
+  p.tol_residual_abs = 0.0;
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+  const double dt = 0.05;
+  c.solver->step(dt);  // a BDF2 step follows
+  FlowState qn(*c.grid, "qn"), qnm1(*c.grid, "qnm1"), guess(*c.grid, "guess"), first(*c.grid, "first");
+  qn.copy_from(c.solver->level_n());
+  qnm1.copy_from(c.solver->level_nm1());
+  const FluidHistory history = c.solver->history();
+  const double t0 = c.solver->time();
+  const int steps0 = c.solver->step_count();
+  const StepReport once = c.solver->step(dt);
+  first.copy_from(c.solver->state());
+  c.solver->params().extrapolate_guess = false;  // start from the iterate, as the coupling does
+  auto again = [&](double reference) {
+    guess.copy_from(first);
+    c.solver->restore(guess, qn, qnm1, history, t0, steps0);
+    return c.solver->step(dt, reference);
+  };
+  const StepReport with_reference = again(once.residual0);
+  double change = 0.0, scale = 0.0;
+  for (int comp = 1; comp < 4; ++comp) {
+    const auto a = test::gather_natural(c.solver->state()[comp]), b = test::gather_natural(first[comp]);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      change = std::max(change, std::fabs(a[i] - b[i]));
+      scale = std::max(scale, std::fabs(b[i]));
+    }
+  }
+  const StepReport own_start = again(0.0);
+  if (test::root())
+    std::printf(
+        "[ restart ] first solve %d iterations (residual %.2e -> %.2e); again from its iterate: %d with "
+        "the first residual as reference, %d relative to its own start (%.2e -> %.2e)\n",
+        once.pseudo_iterations, once.residual0, once.residual, with_reference.pseudo_iterations,
+        own_start.pseudo_iterations, own_start.residual0, own_start.residual);
+  ASSERT_TRUE(once.converged && with_reference.converged && own_start.converged);
+  EXPECT_LE(with_reference.residual, p.tol_residual_rel * once.residual0);
+  EXPECT_LT(with_reference.pseudo_iterations, own_start.pseudo_iterations / 2);
+  EXPECT_LE(change, 1e-3 * scale);  // the re-solve moves the converged velocity by less than the step's tolerance
+}
+
 }  // namespace
 }  // namespace hibmpm
