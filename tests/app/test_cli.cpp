@@ -471,7 +471,8 @@ TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
   const std::string opts =
       " --set grid.nodes=[20,16,15] --set body[0].triangles=320 --set output.field_every=3"
       " --set output.checkpoint_every=3 --set solver.beta=2500.0";
-  Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
+  const std::string at_rest = opts + " --set body[0].start_with_flow=false";
+  Result r = run("run " + c + " --quiet --out " + full.string() + at_rest + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto D = csv_column(full / "series.csv", "capsule.D");
   const auto dV = csv_column(full / "series.csv", "capsule.volume_change");
@@ -495,7 +496,7 @@ TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
   const auto D_carried = csv_column(carried / "series.csv", "capsule.D");
   ASSERT_EQ(D_carried.size(), 2u);
   EXPECT_GT(D_carried[1], 1.5 * D[1]);
-  expect_resume_matches(c + opts, full, part);
+  expect_resume_matches(c + at_rest, full, part);
   for (const char* col : {"capsule.D", "capsule.interior_pressure", "capsule.fx"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
 }
