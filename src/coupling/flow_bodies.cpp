@@ -206,8 +206,10 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
 }
 
 void FlowBodies::start_with_flow(const std::function<Vec3(const Vec3&)>& u) {
-  for (int k = 0; mpm_ && k < mpm_->count(); ++k)
+  if (!mpm_) return;
+  for (int k = 0; k < mpm_->count(); ++k)
     if (start_with_flow_[std::size_t(mpm_->body(k).ib_index)]) mpm_->set_velocity(k, u);
+  mpm_->place_bodies();  // once, for all bodies
 }
 
 // A membrane in reference units (fluid density 1, length and speed of the run): its vertices

@@ -148,7 +148,6 @@ void MpmBodyCoupling::place_bodies() {
 void MpmBodyCoupling::set_velocity(int k, const std::function<Vec3(const Vec3&)>& u) {
   MaterialPoints& p = bodies_.at(std::size_t(k)).solid.points();
   for (std::size_t i = 0; i < p.size(); ++i) p.v[i] = u(p.x[i]);
-  place_bodies();
 }
 
 std::vector<double> MpmBodyCoupling::fluid_loads(const FluidSolver& solver) {

@@ -66,8 +66,8 @@ class MpmBodyCoupling {
 
   /// Places the bodies at their current state (call before the first update of ib).
   void place_bodies();
-  /// Body k's points take the velocity u(x) at their positions (an initial condition), and the
-  /// body is placed with it.
+  /// Body k's points take the velocity u(x) at their positions (an initial condition); call
+  /// place_bodies() afterwards.
   void set_velocity(int k, const std::function<Vec3(const Vec3&)>& u);
   /// One coupled physical step of size dt (like RigidBodyCoupling::step).
   CouplingReport step(FluidSolver& solver, double dt);

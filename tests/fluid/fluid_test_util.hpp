@@ -4,9 +4,11 @@
 // cases (app/validation); this header only adds what the tests alone need.
 #include <mpi.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <initializer_list>
+#include <vector>
 
 #include "fluid/verification.hpp"
 
@@ -33,6 +35,19 @@ double max_error(const FlowCase& c, F exact, std::initializer_list<int> comps) {
 }
 
 inline bool root(MPI_Comm comm = PETSC_COMM_WORLD) { return mpi_rank(comm) == 0; }
+
+/// max |a - b| and max |b| over two gathered fields of the same size.
+struct FieldDifference {
+  double diff = 0.0, scale = 0.0;
+};
+inline FieldDifference max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  FieldDifference d;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    d.diff = std::max(d.diff, std::fabs(a[i] - b[i]));
+    d.scale = std::max(d.scale, std::fabs(b[i]));
+  }
+  return d;
+}
 
 /// max of a rank-local value over PETSC_COMM_WORLD.
 inline double global_max(double local) {

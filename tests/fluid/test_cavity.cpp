@@ -65,11 +65,7 @@ TEST_P(FluidCavityRanks, RankCountDoesNotChangeTheResult) {
   EXPECT_EQ(it_world, it_self);
   const char* names[4] = {"p", "u", "v", "w"};
   for (int comp = 0; comp < 4; ++comp) {
-    double diff = 0.0, scale = 0.0;
-    for (std::size_t i = 0; i < self[comp].size(); ++i) {
-      diff = std::max(diff, std::fabs(world[comp][i] - self[comp][i]));
-      scale = std::max(scale, std::fabs(self[comp][i]));
-    }
+    const auto [diff, scale] = test::max_difference(world[comp], self[comp]);
     std::printf("[ ranks ] %d ranks vs 1: max |%s diff| / max |%s| = %.3e (pseudo iterations %d %d %d)\n",
                 mpi_size(PETSC_COMM_WORLD), names[comp], names[comp], diff / scale, it_world[0], it_world[1],
                 it_world[2]);
@@ -106,11 +102,10 @@ TEST(FluidCavity, AStepRestartedFromItsIterateStopsAtTheFirstSolvesAccuracy) {
   const StepReport with_reference = again(once.residual0);
   double change = 0.0, scale = 0.0;
   for (int comp = 1; comp < 4; ++comp) {
-    const auto a = test::gather_natural(c.solver->state()[comp]), b = test::gather_natural(first[comp]);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      change = std::max(change, std::fabs(a[i] - b[i]));
-      scale = std::max(scale, std::fabs(b[i]));
-    }
+    const test::FieldDifference d =
+        test::max_difference(test::gather_natural(c.solver->state()[comp]), test::gather_natural(first[comp]));
+    change = std::max(change, d.diff);
+    scale = std::max(scale, d.scale);
   }
   const StepReport own_start = again(0.0);
   if (test::root())
