@@ -192,6 +192,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.max_iterations = c.coupling.max_iterations;
   copt.initial_relaxation = c.coupling.relaxation;
   copt.aitken = c.coupling.aitken;
+  copt.reuse_relaxation = c.coupling.reuse_relaxation;
   copt.quasi_newton = c.coupling.quasi_newton;
   copt.predictor = c.coupling.predictor;
   if (!mpm.empty()) {
@@ -301,7 +302,9 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
           "{:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m; there is no contact model)",
           names_[b], wall_gap_ / h_near_, solver.time() * scale_.time(), centre[0], centre[1], centre[2]);
   }
-  return last_coupling_.fluid;
+  StepReport rep = last_coupling_.fluid;
+  rep.pseudo_iterations = last_coupling_.pseudo_iterations;
+  return rep;
 }
 
 void FlowBodies::record_coupling(const CouplingReport& r) {

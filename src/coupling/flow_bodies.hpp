@@ -51,7 +51,8 @@ class FlowBodies {
   void update(FluidSolver& solver, double t);
   /// One physical step of the fluid with the bodies: placed by their prescribed motion, or
   /// advanced with the fluid by the coupling (case [coupling]). Collective; throws
-  /// NumericalError when the fluid blows up.
+  /// NumericalError when the fluid blows up. The report is the last fluid solve's, with
+  /// pseudo_iterations counted over every solve of the step.
   StepReport advance(FluidSolver& solver, double dt);
   /// Non-empty once a rigid body came within coupling.wall_gap spacings of the domain boundary: the run
   /// ends there (no contact model yet).

@@ -53,6 +53,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     ib.update(solver, t1);
     rep.fluid = solver.step(dt);
     rep.iterations = 1;
+    rep.pseudo_iterations = rep.fluid.pseudo_iterations;
     s.load(solver);
     return rep;
   }
@@ -68,7 +69,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
   const double t0 = solver.time();
   const int steps0 = solver.step_count();
   const bool extrapolate = solver.params().extrapolate_guess;
-  aitken_.restart();
+  aitken_.restart(opt_.reuse_relaxation);
   quasi_newton_.restart();
   double first_residual = 0.0;  // every sub-iteration's fluid solve ends at the accuracy of the first
   for (int k = 0; k < opt_.max_iterations; ++k) {
@@ -90,6 +91,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     solver.params().extrapolate_guess = extrapolate;
     if (k == 0) first_residual = rep.fluid.residual0;
     rep.iterations = k + 1;
+    rep.pseudo_iterations += rep.fluid.pseudo_iterations;
     const std::vector<double> w_new = s.load(solver);
     std::vector<double> r(w.size());
     for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
@@ -207,7 +209,8 @@ CouplingReport RigidBodyCoupling::step(FluidSolver& solver, double dt) {
 }
 
 // Per body: t, centre (3), velocity (3), angular momentum (3), orientation (w, x, y, z); then
-// the last wrenches and the ones before (6 per body, empty before the second step).
+// the last wrenches and the ones before (6 per body, empty before the second step); last, the
+// Aitken factor the next step may start from.
 std::vector<double> RigidBodyCoupling::save() const {
   std::vector<double> d;
   for (const FreeRigidBody& b : bodies_) {
@@ -219,12 +222,13 @@ std::vector<double> RigidBodyCoupling::save() const {
   const std::vector<double> w = stacked(wrench_);
   d.insert(d.end(), w.begin(), w.end());
   d.insert(d.end(), previous_.begin(), previous_.end());
+  d.push_back(step_.relaxation());
   return d;
 }
 
 bool RigidBodyCoupling::restore(const std::vector<double>& d) {
   const std::size_t n = bodies_.size(), state = 14 * n;
-  if (d.size() != state + 6 * n && d.size() != state + 12 * n) return false;
+  if (d.size() != state + 6 * n + 1 && d.size() != state + 12 * n + 1) return false;
   for (std::size_t k = 0; k < n; ++k) {
     const double* s = d.data() + 14 * k;
     RigidBodyState st;
@@ -238,7 +242,8 @@ bool RigidBodyCoupling::restore(const std::vector<double>& d) {
     wrench_[k].force = Vec3(w[0], w[1], w[2]);
     wrench_[k].torque = bodies_[k].size * Vec3(w[3], w[4], w[5]);
   }
-  previous_.assign(d.begin() + std::ptrdiff_t(state + 6 * n), d.end());
+  previous_.assign(d.begin() + std::ptrdiff_t(state + 6 * n), d.end() - 1);
+  step_.set_relaxation(d.back());
   place_bodies();
   return true;
 }

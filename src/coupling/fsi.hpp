@@ -36,6 +36,8 @@ struct CouplingOptions {
   int max_iterations = 30;
   double initial_relaxation = 0.5;  // omega_0 of Aitken's sequence, every step
   bool aitken = true;               // false: the constant factor initial_relaxation
+  /// Aitken: a step starts from the factor the last one ended with (initial_relaxation at first).
+  bool reuse_relaxation = false;
   /// IQN-ILS (coupling/interface_quasi_newton.hpp) instead of Aitken after the first relaxed
   /// sub-iteration.
   bool quasi_newton = false;
@@ -49,7 +51,15 @@ class AitkenRelaxation {
  public:
   explicit AitkenRelaxation(double omega0 = 0.5, bool dynamic = true)
       : omega0_(omega0), omega_(omega0), dynamic_(dynamic) {}
-  void restart() { previous_.clear(), omega_ = omega0_; }
+  /// A new sequence from omega_0, or (keep_factor) from the factor the last one ended with
+  /// where that is a usable relaxation, in (0, 2).
+  void restart(bool keep_factor = false) {
+    previous_.clear();
+    if (!keep_factor || !(omega_ > 0.0 && omega_ < 2.0)) omega_ = omega0_;
+  }
+  double current() const { return omega_; }
+  /// Restart support: the factor a continued run's next step starts from.
+  void set_current(double omega) { omega_ = omega; }
   /// The relaxation factor for residual r (updates the sequence).
   double factor(const std::vector<double>& r);
 
@@ -64,6 +74,7 @@ struct CouplingReport {
   double interface_change = 0;  // last |W^{k+1} - W^k| / scale (0 for the explicit scheme)
   bool converged = true;
   StepReport fluid;             // of the last fluid solve
+  int pseudo_iterations = 0;    // over every fluid solve of the step
   std::vector<double> history;  // interface change of every sub-iteration
 };
 
@@ -88,6 +99,10 @@ class PartitionedStep {
   CouplingReport run(FluidSolver& solver, ImmersedBodies& ib, double dt, const std::vector<double>& w_n,
                      const std::vector<double>& w_nm1, const Structure& s);
   const CouplingOptions& options() const { return opt_; }
+  /// Aitken's current factor (coupling.reuse_relaxation starts the next step from it), for
+  /// checkpoints.
+  double relaxation() const { return aitken_.current(); }
+  void set_relaxation(double omega) { aitken_.set_current(omega); }
 
  private:
   struct SavedLevels;  // the fluid's levels n and n-1 and the last iterate (strong scheme)

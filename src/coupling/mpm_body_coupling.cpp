@@ -253,6 +253,7 @@ std::vector<double> MpmBodyCoupling::save() const {
   }
   d.insert(d.end(), load_.begin(), load_.end());
   d.insert(d.end(), previous_.begin(), previous_.end());
+  d.push_back(step_.relaxation());
   return d;
 }
 
@@ -263,7 +264,7 @@ bool MpmBodyCoupling::restore(const std::vector<double>& d) {
     for_each_state(m.solid.points(), m.is_membrane(), [&](const double*, int n) { state += std::size_t(n); });
   }
   const std::size_t n = load_.size();
-  if (d.size() != state + n && d.size() != state + 2 * n) return false;
+  if (d.size() != state + n + 1 && d.size() != state + 2 * n + 1) return false;
   std::size_t at = 0;
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     pressure_[k] = d[at++];
@@ -273,7 +274,8 @@ bool MpmBodyCoupling::restore(const std::vector<double>& d) {
     });
   }
   load_.assign(d.begin() + std::ptrdiff_t(state), d.begin() + std::ptrdiff_t(state + n));
-  previous_.assign(d.begin() + std::ptrdiff_t(state + n), d.end());
+  previous_.assign(d.begin() + std::ptrdiff_t(state + n), d.end() - 1);
+  step_.set_relaxation(d.back());
   place_bodies();
   return true;
 }

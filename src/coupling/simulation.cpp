@@ -186,6 +186,7 @@ class Run {
     for (const auto& c : bodies_->columns()) columns.push_back(c);
     series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, solver_->time())
                                                   : CsvSeries(comm_, out_ / "series.csv", columns));
+    if (cfg_.output.pseudo_history) open_pseudo_history();
     writer_ = std::make_unique<StructuredWriter>(*si_grid_, out_ / "fields", "fields");
     pvd_ = std::make_unique<TimeSeries>(comm_, out_, "fields");
     if (bodies_->count() > 0) surface_pvd_ = std::make_unique<TimeSeries>(comm_, out_, "surface");
@@ -255,6 +256,51 @@ class Run {
     });
     q.exchange();
     bodies_->start_with_flow(shear);
+  }
+
+  // output.pseudo_history: a row per convergence test of every fluid solve. Its time is that of the
+  // step being solved, so a resume drops the rows of the steps it recomputes.
+  void open_pseudo_history() {
+    const std::vector<std::string> columns = {cfg_.time.steady ? "pseudo_iteration" : "step",
+                                              "solve",
+                                              "iteration",
+                                              "residual",
+                                              "residual_rel",
+                                              "divergence",
+                                              "update",
+                                              "converged",
+                                              "worst_i",
+                                              "worst_j",
+                                              "worst_k",
+                                              "worst_x",
+                                              "worst_y",
+                                              "worst_z"};
+    const fs::path path = out_ / "pseudo_history.csv";
+    history_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, path, columns, sim_time())
+                                                   : CsvSeries(comm_, path, columns));
+    solver_->set_iteration_observer([this](const PseudoIterationRecord& r) {
+      const bool steady = cfg_.time.steady;
+      // A steady run's chunks each start with the test its previous chunk ended on.
+      if (steady && r.iteration == 0 && total_pseudo_ > 0) return;
+      // and each chunk's test is relative to its own start; the history's to the run's.
+      if (steady && history_step_ < 0) history_reference_ = r.residual;
+      const double reference = steady ? history_reference_ : r.reference;
+      const long long step = steady ? total_pseudo_ + r.iteration : solver_->step_count() + 1;
+      if (step != history_step_) {
+        history_step_ = step;
+        history_solve_ = 0;
+      } else if (r.iteration == 0) {
+        ++history_solve_;  // a coupling sub-iteration's solve of the same step
+      }
+      const Vec3 x = r.worst_x * scale_.length;
+      // The step's end time as the solver will hold it (the same operations), so that a resume at
+      // it keeps the rows of its own step.
+      const double t = steady ? sim_time() : (solver_->time() + cfg_.time.dt / scale_.time()) * scale_.time();
+      history_->append(t,
+                       {double(step), double(history_solve_), double(steady ? step : r.iteration), r.residual,
+                        reference > 0.0 ? r.residual / reference : 0.0, r.divergence, r.update, r.converged ? 1.0 : 0.0,
+                        double(r.worst[0]), double(r.worst[1]), double(r.worst[2]), x[0], x[1], x[2]});
+    });
   }
 
   // A left-handed or folded grid gives non-positive dual-cell volumes: refuse it.
@@ -478,7 +524,10 @@ class Run {
   std::unique_ptr<Metrics> metrics_;
   std::unique_ptr<FluidSolver> solver_;
   std::vector<Probe> probes_;
-  std::unique_ptr<CsvSeries> series_;
+  std::unique_ptr<CsvSeries> series_, history_;
+  long long history_step_ = -1;   // step (steady: pseudo iteration) of the last pseudo-history row
+  int history_solve_ = 0;         // its fluid solve within the step
+  double history_reference_ = 0;  // a steady run's first residual (residual_rel divides by it)
   std::unique_ptr<StructuredWriter> writer_;
   std::unique_ptr<TimeSeries> pvd_, surface_pvd_;
   std::unique_ptr<FlowBodies> bodies_;

@@ -82,28 +82,32 @@ FluidSolver::Norms FluidSolver::residual_norms(const FlowState& r) const {
     int rank;
   } loc{res, mpi_rank(g.comm())}, glob;
   MPI_Allreduce(&loc, &glob, 1, MPI_DOUBLE_INT, MPI_MAXLOC, g.comm());
-  MPI_Bcast(where.data(), 3, MPI_INT, glob.rank, g.comm());
+  // The owner sends the node and its position in one message (indices are exact in a double).
+  std::array<double, 6> node{double(where[0]), double(where[1]), double(where[2]), 0.0, 0.0, 0.0};
+  if (g.owned().contains(where[0], where[1], where[2])) {
+    const Vec3 x = g.x(where[0], where[1], where[2]);
+    for (int d = 0; d < 3; ++d) node[3 + d] = x[d];
+  }
+  MPI_Bcast(node.data(), 6, MPI_DOUBLE, glob.rank, g.comm());
   double gdiv = 0.0;
   MPI_Allreduce(&div, &gdiv, 1, MPI_DOUBLE, MPI_MAX, g.comm());
-  return {glob.v, gdiv, where};
+  return {glob.v, gdiv, {int(node[0]), int(node[1]), int(node[2])}, Vec3(node[3], node[4], node[5])};
 }
 
 void FluidSolver::check_finite(const Norms& n, double first, int iteration) const {
   const bool bad = !std::isfinite(n.residual) || !std::isfinite(n.divergence);
   const bool blowup = n.residual > params_.blowup_factor * std::max(first, params_.tol_residual_abs);
   if (!bad && !blowup) return;
-  const Vec3 x = grid_->owned().contains(n.where[0], n.where[1], n.where[2])
-                     ? grid_->x(n.where[0], n.where[1], n.where[2])
-                     : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Vec3& x = n.where_x;
   throw NumericalError(fmt::format(
       "fluid solver: {} at physical step {} (t = {:.6g}), pseudo iteration {}: momentum residual {:.3e} "
-      "(first {:.3e}), divergence {:.3e}, worst node ({}, {}, {}){}. Advice: lower cfl (now {}) or vnn (now {}), "
+      "(first {:.3e}), divergence {:.3e}, worst node ({}, {}, {}) at x = ({:.4g}, {:.4g}, {:.4g}). Advice: lower cfl "
+      "(now {}) or vnn (now {}), "
       "enable residual_smoothing, raise eps4_continuity/eps4_momentum (now {}/{}), reduce dt, and check the "
       "boundary conditions.",
       bad ? "non-finite residual (NaN/Inf)" : "residual blow-up", steps_ + 1, time_, iteration, n.residual, first,
-      n.divergence, n.where[0], n.where[1], n.where[2],
-      std::isfinite(x[0]) ? fmt::format(" at x = ({:.4g}, {:.4g}, {:.4g})", x[0], x[1], x[2]) : std::string(),
-      params_.cfl, params_.vnn, params_.eps4_continuity, params_.eps4_momentum));
+      n.divergence, n.where[0], n.where[1], n.where[2], x[0], x[1], x[2], params_.cfl, params_.vnn,
+      params_.eps4_continuity, params_.eps4_momentum));
 }
 
 StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
@@ -127,6 +131,9 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
     const bool div_ok = n.divergence < params_.tol_divergence;
     const bool upd_ok = pb.steady || update < params_.tol_update;
     rep.converged = res_ok && div_ok && upd_ok;
+    if (observer_)
+      observer_({m, n.residual, pb.steady ? rep.residual0 : reference, n.divergence,
+                 m == 0 ? std::numeric_limits<double>::quiet_NaN() : update, n.where, n.where_x, rep.converged});
     return rep.converged || m >= max_iterations;
   };
   for (;; ++m) {

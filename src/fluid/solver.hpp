@@ -24,6 +24,19 @@ struct StepReport {
   bool converged = false;
 };
 
+/// The convergence test of one pseudo iterate (NUMERICS §1.7), as the observer of
+/// FluidSolver::set_iteration_observer sees it: the per-iteration history of a solve.
+struct PseudoIterationRecord {
+  int iteration = 0;        // m: pseudo iterations done in this solve (0: its initial iterate)
+  double residual = 0.0;    // ||R*_v / V||_inf (momentum)
+  double reference = 0.0;   // what the relative momentum test divides by (the first solve's residual)
+  double divergence = 0.0;  // ||div v||_inf
+  double update = 0.0;      // ||v^m - v^{m-1}||_inf (NaN at m = 0)
+  Int3 worst{0, 0, 0};      // global node of the largest momentum residual
+  Vec3 worst_x = Vec3::Zero();
+  bool converged = false;  // every test of §1.7 met at this iterate
+};
+
 /// What a restart needs besides the three state levels.
 struct FluidHistory {
   double dt_prev = 0.0;   // size of the last physical step (BDF2 variable-step ratio)
@@ -77,6 +90,11 @@ class FluidSolver {
   /// request does not wait for a step that may take minutes. Empty: never.
   void set_interrupt_check(std::function<bool()> requested) { interrupt_ = std::move(requested); }
 
+  /// Called collectively (same record on every rank) at every convergence test of every
+  /// solve, step() and solve_steady() alike: the pseudo-iteration history. Empty: none.
+  using IterationObserver = std::function<void(const PseudoIterationRecord&)>;
+  void set_iteration_observer(IterationObserver observer) { observer_ = std::move(observer); }
+
   /// Pseudo-time iterations of the steady equations (no physical-time term)
   /// until ||R_v/V|| drops by relative_drop (and div < tol_divergence) or
   /// max_iterations. The result becomes level n.
@@ -103,6 +121,7 @@ class FluidSolver {
   struct Norms {
     double residual = 0.0, divergence = 0.0;
     Int3 where{0, 0, 0};
+    Vec3 where_x = Vec3::Zero();  // position of `where` (known on every rank)
   };
   StepReport pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
                             double reference_residual = 0.0);
@@ -116,6 +135,7 @@ class FluidSolver {
   FluidLevel fine_;
   std::unique_ptr<Multigrid> mg_;  // null: single grid
   std::function<bool()> interrupt_;
+  IterationObserver observer_;
   double time_ = 0.0, dt_prev_ = 0.0;
   int steps_ = 0;
   bool have_nm1_ = false;

@@ -69,6 +69,7 @@ void read_output(const CaseFile& f, CaseConfig& c) {
   c.output.csv_every = int(f.integer("output.csv_every"));
   c.output.checkpoint_every = int(f.integer("output.checkpoint_every"));
   c.output.metrics = f.boolean("output.metrics");
+  c.output.pseudo_history = f.boolean("output.pseudo_history");
 }
 
 void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
@@ -425,11 +426,11 @@ CaseConfig build_case_config(const CaseFile& f) {
   c.ib = {f.string("immersed_boundary.profile"), f.boolean("immersed_boundary.all_fluid_probe"),
           f.number("immersed_boundary.search_radius"), f.number("immersed_boundary.traction_probe"),
           f.string("immersed_boundary.volume_flux_correction")};
-  c.coupling = {f.string("coupling.scheme"),       f.number("coupling.tolerance"),
-                f.number("coupling.relaxation"),   int(f.integer("coupling.max_iterations")),
-                f.boolean("coupling.aitken"),      f.boolean("coupling.predictor"),
-                f.number("coupling.wall_gap"),     f.string("coupling.membrane_load"),
-                f.boolean("coupling.quasi_newton")};
+  c.coupling = {f.string("coupling.scheme"),        f.number("coupling.tolerance"),
+                f.number("coupling.relaxation"),    int(f.integer("coupling.max_iterations")),
+                f.boolean("coupling.aitken"),       f.boolean("coupling.predictor"),
+                f.number("coupling.wall_gap"),      f.string("coupling.membrane_load"),
+                f.boolean("coupling.quasi_newton"), f.boolean("coupling.reuse_relaxation")};
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     if (c.time.steady && c.bodies[b].moving())
       ck.fail(f.where(fmt::format("body[{}].model", b)),

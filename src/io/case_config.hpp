@@ -80,6 +80,7 @@ struct CouplingConfig {
   double wall_gap = 3.0;  // grid spacings
   std::string membrane_load = "balance";  // or "probes"
   bool quasi_newton = false;              // IQN-ILS instead of Aitken (strong scheme)
+  bool reuse_relaxation = false;          // Aitken: each step from the last step's factor
 };
 
 struct TimeConfig {
@@ -92,6 +93,7 @@ struct OutputConfig {
   std::filesystem::path dir;
   int field_every = 10, csv_every = 1, checkpoint_every = 100;
   bool metrics = false;
+  bool pseudo_history = false;
 };
 
 struct MonitorConfig {

@@ -367,6 +367,9 @@ std::vector<KeySpec> build_keys() {
                           "First relaxation factor of every step (Aitken), or the constant one (`aitken` = false)."),
                       0.0, 1.0));
   k.push_back(key("coupling.aitken", T::boolean, "-", "true", "Aitken update of the relaxation factor."));
+  k.push_back(key("coupling.reuse_relaxation", T::boolean, "-", "false",
+                  "Strong scheme with Aitken: start every step from the factor the last step ended with instead "
+                  "of `relaxation` (the added mass that sets it changes little from step to step; docs/fsi.md)."));
   k.push_back(key("coupling.quasi_newton", T::boolean, "-", "false",
                   "Strong scheme: IQN-ILS (an inverse Jacobian fitted to the step's iterates) instead of Aitken "
                   "after the first relaxed sub-iteration; for membranes, whose many shape modes no single factor "
@@ -397,6 +400,12 @@ std::vector<KeySpec> build_keys() {
                            "Write a checkpoint every this many steps (the last good one is kept); 0 = only at the "
                            "end and on interruption."),
                        0));
+  k.push_back(
+      key("output.pseudo_history", T::boolean, "-", "false",
+          "Also write `pseudo_history.csv`: one row per convergence test of every fluid solve (every "
+          "pseudo iteration of every step and coupling sub-iteration) with its residual, divergence, "
+          "update and the node of the largest momentum residual (columns under the output folder layout at the top "
+          "of docs/case-reference.md)."));
   k.push_back(key("output.metrics", T::boolean, "-", "false",
                   "Also write the grid metrics (Jacobian, face areas) into the field files."));
 

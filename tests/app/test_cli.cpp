@@ -393,6 +393,37 @@ int plot_shapes(const fs::path& run_dir, const fs::path& png, const std::string&
   return fs::exists(png) && fs::file_size(png) > 0 ? 0 : 1;
 }
 
+// pseudo_history.csv of the unsteady run in `dir` against its series.csv: per step as many
+// fluid solves as coupling iterations (one without a coupling), each with its iterates 0 .. N in
+// order, and the N of all of them adding up to the step's pseudo_iterations.
+void expect_pseudo_history_matches_series(const fs::path& dir) {
+  const fs::path h = dir / "pseudo_history.csv", series = dir / "series.csv";
+  const auto step = csv_column(h, "step"), solve = csv_column(h, "solve"), it = csv_column(h, "iteration");
+  const auto steps = csv_column(series, "step"), total = csv_column(series, "pseudo_iterations");
+  auto solves = csv_column(series, "coupling_iterations");
+  if (solves.empty()) solves.assign(steps.size(), 1.0);
+  ASSERT_FALSE(step.empty());
+  ASSERT_EQ(solve.size(), step.size());
+  std::size_t row = 0;
+  for (std::size_t n = 0; n < steps.size(); ++n) {
+    double sum = 0.0;
+    int count = 0;
+    for (; row < step.size() && step[row] == steps[n]; ++row) {
+      if (it[row] == 0.0) {
+        EXPECT_EQ(solve[row], double(count)) << "step " << steps[n];
+        ++count;
+      } else {
+        EXPECT_EQ(it[row], it[row - 1] + 1.0) << "row " << row;
+        EXPECT_EQ(solve[row], solve[row - 1]) << "row " << row;
+      }
+      if (row + 1 == step.size() || it[row + 1] == 0.0) sum += it[row];  // a solve's last iterate
+    }
+    EXPECT_EQ(count, int(solves[n])) << "step " << steps[n];
+    EXPECT_EQ(sum, total[n]) << "step " << steps[n];
+  }
+  EXPECT_EQ(row, step.size());
+}
+
 // A 320-triangle sphere surface with every array the run writes, all finite.
 const char* const kSurfaceArrays = R"({"points": 162, "cells": 320,
     "point_data": {"velocity": {"components": 3}},
@@ -441,7 +472,7 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
   const std::string opts = " " + kCoarseSphere +
                            " --set grid.nodes=[25,21,21] --set grid.stretch_strength=[4.0,4.0,4.0]"
                            " --set output.field_every=3 --set output.checkpoint_every=3"
-                           " --set solver.max_pseudo_iterations=40";
+                           " --set solver.max_pseudo_iterations=40 --set output.pseudo_history=true";
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto t = csv_column(full / "series.csv", "time"), x = csv_column(full / "series.csv", "sphere.x");
@@ -454,8 +485,10 @@ TEST(Cli, PrescribedMotionFollowsItsTimeFunctionAndResumesBitIdentically) {
   }
   EXPECT_TRUE(fs::exists(full / "surfaces/sphere_000006.vtp"));
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
+  expect_pseudo_history_matches_series(full);
 
   expect_resume_matches(c + opts, full, part);
+  EXPECT_EQ(slurp(part / "pseudo_history.csv"), slurp(full / "pseudo_history.csv"));
   EXPECT_EQ(csv_column(part / "series.csv", "sphere.fx"), csv_column(full / "series.csv", "sphere.fx"));
 }
 
@@ -511,7 +544,7 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   const std::string c = shipped("tencate_E4.toml").string();
   const std::string opts =
       " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
-      " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+      " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60 --set output.pseudo_history=true";
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto t = csv_column(full / "series.csv", "time"), vz = csv_column(full / "series.csv", "sphere.vz");
@@ -527,8 +560,10 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   const std::string summary = slurp(full / "summary.json");
   EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
+  expect_pseudo_history_matches_series(full);
 
   expect_resume_matches(c + opts, full, part);
+  EXPECT_EQ(slurp(part / "pseudo_history.csv"), slurp(full / "pseudo_history.csv"));
   for (const char* col : {"sphere.z", "sphere.vz", "sphere.fz", "coupling_change"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
   EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
@@ -546,6 +581,7 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
     EXPECT_NEAR(z2[n], z1[n], 1e-10 * std::fabs(z1[n])) << n;
     EXPECT_NEAR(w2[n], vz[n], 1e-10 * std::fabs(vz[n])) << n;
   }
+  EXPECT_EQ(csv_column(two / "pseudo_history.csv", "iteration"), csv_column(full / "pseudo_history.csv", "iteration"));
 
   // Without a contact model the run ends cleanly once the body is within coupling.wall_gap grid
   // spacings of the boundary: the lid is 25 mm above the sphere, far more than 1 spacing, far less than 20.
@@ -570,7 +606,8 @@ TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRa
   const std::string c = shipped("falling_soft_sphere.toml").string();
   const std::string opts =
       " --set grid.nodes=[17,17,33] --set body[0].triangles=320 --set body[0].mpm.cell_size=0.005"
-      " --set output.field_every=3 --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+      " --set output.field_every=3 --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60"
+      " --set output.pseudo_history=true";
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto vz = csv_column(full / "series.csv", "sphere.vz"),
@@ -584,8 +621,10 @@ TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRa
   }
   EXPECT_NE(slurp(full / "summary.json").find("\"unconverged_steps\": 0"), std::string::npos);
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
+  expect_pseudo_history_matches_series(full);
 
   expect_resume_matches(c + opts, full, part);
+  EXPECT_EQ(slurp(part / "pseudo_history.csv"), slurp(full / "pseudo_history.csv"));
   for (const char* col : {"sphere.z", "sphere.vz", "sphere.a1", "sphere.volume_change", "coupling_change"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
   EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
@@ -662,13 +701,20 @@ TEST(Cli, SteadyRunStopsAtTheAbsoluteResidualTolerance) {
   const fs::path out = scratch() / "abs_tol";
   fs::remove_all(out);
   const Result r = run("run " + shipped("lid_cavity.toml").string() + " --quiet --out " + out.string() +
-                       " --set grid.nodes=[17,17,17] --set solver.abs_tol=1e-3");
+                       " --set grid.nodes=[17,17,17] --set solver.abs_tol=1e-3 --set output.pseudo_history=true");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(slurp(out / "summary.json").find("\"status\": \"converged\""), std::string::npos);
   const auto residual = csv_column(out / "series.csv", "residual");
   ASSERT_FALSE(residual.empty());
   EXPECT_LT(residual.back(), 1e-3);
   EXPECT_LE(residual.size(), 4u);  // chunks of 50 pseudo iterations, no repeated rows
+  // The steady history counts the run's pseudo iterations, 0 .. N, once each across the chunks.
+  const auto it = csv_column(out / "pseudo_history.csv", "pseudo_iteration");
+  const auto total = csv_column(out / "series.csv", "pseudo_iteration");
+  ASSERT_EQ(it.size(), std::size_t(total.back()) + 1);
+  for (std::size_t m = 0; m < it.size(); ++m) EXPECT_EQ(it[m], double(m));
+  EXPECT_EQ(csv_column(out / "pseudo_history.csv", "residual").back(), residual.back());
+  EXPECT_EQ(csv_column(out / "pseudo_history.csv", "converged").back(), 1.0);
 }
 
 // Every body problem a case can have: exit 2 naming the key (and the file where there is one),

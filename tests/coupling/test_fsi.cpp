@@ -41,6 +41,38 @@ TEST(AitkenRelaxation, SolvesAFixedPointThePlainIterationCannot) {
   EXPECT_NEAR(x[1], exact[1], 1e-10);
 }
 
+// A rigid body's coupled steps solve nearly the same fixed point every step, x = a_n - J x with
+// the added mass in J: started from the last step's factor (coupling.reuse_relaxation), Aitken
+// needs one relaxed update a step, where restarting from omega_0 needs a second.
+TEST(AitkenRelaxation, ReusingTheLastStepsFactorSavesAnUpdateOnTheNextStep) {
+  const double J = 1.7;  // the lagged-force map diverges: |J| > 1
+  auto solve = [&](AitkenRelaxation& aitken, bool keep, double a) {
+    aitken.restart(keep);
+    double x = 0.0;
+    int evaluations = 0;
+    for (; evaluations < 50; ++evaluations) {
+      const double r = a - J * x - x;
+      if (std::fabs(r) < 1e-10 * std::fabs(a)) break;
+      x += aitken.factor({r}) * r;
+    }
+    EXPECT_NEAR(x, a / (1.0 + J), 1e-9 * std::fabs(a));
+    return evaluations + 1;  // the last evaluation confirms convergence
+  };
+  AitkenRelaxation fresh(0.5), reused(0.5);
+  for (int step = 0; step < 4; ++step) {
+    const double a = 1.0 + 0.1 * step;
+    const int restarted = solve(fresh, false, a), kept = solve(reused, true, a);
+    EXPECT_EQ(restarted, 3) << "step " << step;  // omega_0, then Aitken's exact factor, then the check
+    EXPECT_EQ(kept, step == 0 ? 3 : 2) << "step " << step;
+  }
+  EXPECT_NEAR(reused.current(), 1.0 / (1.0 + J), 1e-12);
+  // A factor that is no relaxation (here negative) is not carried over.
+  AitkenRelaxation odd(0.5);
+  odd.set_current(-0.3);
+  odd.restart(true);
+  EXPECT_EQ(odd.current(), 0.5);
+}
+
 struct Release {
   double acceleration = 0.0;        // mean dV_z/dt over the run
   double weight = 0.0, mass = 0.0;  // net weight (m - rho_f V) |g| and m

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "fluid_test_util.hpp"
@@ -74,6 +75,47 @@ TEST_P(FluidCavityRanks, RankCountDoesNotChangeTheResult) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SingleGridAndMultigrid, FluidCavityRanks, ::testing::Values(12, 17));
+
+// The pseudo-iteration observer (output.pseudo_history) sees every convergence test of a solve:
+// iterates 0 .. N of a step reported with N iterations, its last record the step's report, and
+// the same record on every rank, with the worst node's position from the rank that owns it.
+TEST(FluidCavity, IterationObserverSeesEveryConvergenceTestOnEveryRank) {
+  FluidParams p = vf::lid_cavity_params(100.0);
+  p.max_pseudo_iterations = 400;
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+  std::vector<PseudoIterationRecord> seen;
+  c.solver->set_iteration_observer([&](const PseudoIterationRecord& r) { seen.push_back(r); });
+  for (int step = 0; step < 2; ++step) {
+    seen.clear();
+    const StepReport rep = c.solver->step(0.05);
+    ASSERT_EQ(int(seen.size()), rep.pseudo_iterations + 1);
+    for (int m = 0; m <= rep.pseudo_iterations; ++m) {
+      const PseudoIterationRecord& r = seen[m];
+      EXPECT_EQ(r.iteration, m);
+      EXPECT_DOUBLE_EQ(r.reference, rep.residual0);
+      EXPECT_EQ(r.converged, m == rep.pseudo_iterations && rep.converged);
+      EXPECT_EQ(std::isnan(r.update), m == 0);
+      // One record, bit for bit, on every rank.
+      double mine[5] = {r.residual, r.divergence, r.worst_x[0], r.worst_x[1], r.worst_x[2]}, lo[5], hi[5];
+      MPI_Allreduce(mine, lo, 5, MPI_DOUBLE, MPI_MIN, PETSC_COMM_WORLD);
+      MPI_Allreduce(mine, hi, 5, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+      for (int q = 0; q < 5; ++q) EXPECT_EQ(lo[q], hi[q]) << "iteration " << m << ", entry " << q;
+      const Grid& g = *c.grid;
+      if (g.owned().contains(r.worst[0], r.worst[1], r.worst[2])) {
+        EXPECT_TRUE(c.solver->flags().is_fluid(g.offset(r.worst[0], r.worst[1], r.worst[2])));
+        EXPECT_EQ(r.worst_x, g.x(r.worst[0], r.worst[1], r.worst[2]));
+      }
+    }
+    EXPECT_EQ(seen.front().residual, rep.residual0);
+    EXPECT_EQ(seen.back().residual, rep.residual);
+    EXPECT_EQ(seen.back().divergence, rep.divergence);
+    EXPECT_EQ(seen.back().update, rep.update);
+    if (test::root())
+      std::printf("[ observer ] step %d: %zu records, residual %.2e -> %.2e, last worst node (%d, %d, %d)\n", step + 1,
+                  seen.size(), seen.front().residual, seen.back().residual, seen.back().worst[0], seen.back().worst[1],
+                  seen.back().worst[2]);
+  }
+}
 
 // A coupling sub-iteration re-solves the step from the last iterate. With the first solve's
 // residual as the reference of the momentum test it stops at the accuracy that solve reached;
