@@ -382,15 +382,19 @@ int read_back(const fs::path& data, const std::string& expect) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// tools/plot_shapes.py on a run's surface.pvd (as the validation rows call it); 0 when it wrote
-// a PNG.
-int plot_shapes(const fs::path& run_dir, const fs::path& png, const std::string& options) {
+// tools/<script> with `args`; 0 when it exited with 0 and wrote a non-empty `png`.
+int plot_tool(const std::string& script, const std::string& args, const fs::path& png) {
   fs::remove(png);
-  const std::string cmd = "/usr/bin/python3 " + (fs::path(HIBMPM_SOURCE_DIR) / "tools/plot_shapes.py").string() + " " +
-                          png.string() + " sections " + (run_dir / "surface.pvd").string() + " " + options;
+  const std::string cmd = "/usr/bin/python3 " + (fs::path(HIBMPM_SOURCE_DIR) / "tools" / script).string() + " " + args;
   const int status = std::system(cmd.c_str());
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return fs::exists(png) && fs::file_size(png) > 0 ? 0 : 1;
+}
+
+// tools/plot_shapes.py on a run's surface.pvd (as the validation rows call it).
+int plot_shapes(const fs::path& run_dir, const fs::path& png, const std::string& options) {
+  return plot_tool("plot_shapes.py", png.string() + " sections " + (run_dir / "surface.pvd").string() + " " + options,
+                   png);
 }
 
 // pseudo_history.csv of the unsteady run in `dir` against its series.csv: per step as many
@@ -561,6 +565,8 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
   expect_pseudo_history_matches_series(full);
+  const fs::path png = full / "convergence.png";
+  EXPECT_EQ(plot_tool("plot_pseudo_history.py", (full / "pseudo_history.csv").string() + " " + png.string(), png), 0);
 
   expect_resume_matches(c + opts, full, part);
   EXPECT_EQ(slurp(part / "pseudo_history.csv"), slurp(full / "pseudo_history.csv"));
@@ -715,6 +721,8 @@ TEST(Cli, SteadyRunStopsAtTheAbsoluteResidualTolerance) {
   for (std::size_t m = 0; m < it.size(); ++m) EXPECT_EQ(it[m], double(m));
   EXPECT_EQ(csv_column(out / "pseudo_history.csv", "residual").back(), residual.back());
   EXPECT_EQ(csv_column(out / "pseudo_history.csv", "converged").back(), 1.0);
+  const fs::path png = out / "convergence.png";
+  EXPECT_EQ(plot_tool("plot_pseudo_history.py", (out / "pseudo_history.csv").string() + " " + png.string(), png), 0);
 }
 
 // Every body problem a case can have: exit 2 naming the key (and the file where there is one),
