@@ -280,9 +280,9 @@ class Run {
                                                    : CsvSeries(comm_, path, columns));
     solver_->set_iteration_observer([this](const PseudoIterationRecord& r) {
       const bool steady = cfg_.time.steady;
-      // A steady run's chunks each start with the test its previous chunk ended on.
+      // A steady run's chunks each start with the test its previous chunk ended on, and each
+      // chunk's test is relative to its own start: the history is relative to the run's.
       if (steady && r.iteration == 0 && total_pseudo_ > 0) return;
-      // and each chunk's test is relative to its own start; the history's to the run's.
       if (steady && history_step_ < 0) history_reference_ = r.residual;
       const double reference = steady ? history_reference_ : r.reference;
       const long long step = steady ? total_pseudo_ + r.iteration : solver_->step_count() + 1;
