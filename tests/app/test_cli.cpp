@@ -602,6 +602,31 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   EXPECT_TRUE(fs::exists(gap / "checkpoint.bin"));
 }
 
+// coupling.reuse_relaxation carries Aitken's factor from step to step, so the checkpoint must
+// carry it too: a resumed run continues bit for bit, and the steps need fewer fluid solves.
+TEST(Cli, ReusedRelaxationFactorResumesBitIdentically) {
+  const fs::path full = scratch() / "reuse_full", part = scratch() / "reuse_part", plain = scratch() / "reuse_off";
+  for (const fs::path& d : {full, part, plain}) fs::remove_all(d);
+  const std::string c = shipped("tencate_E4.toml").string();
+  const std::string opts =
+      " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
+      " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+  Result r = run("run " + c + " --quiet --out " + full.string() + opts +
+                 " --set coupling.reuse_relaxation=true --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_resume_matches(c + opts + " --set coupling.reuse_relaxation=true", full, part);
+  EXPECT_EQ(csv_column(part / "series.csv", "coupling_change"), csv_column(full / "series.csv", "coupling_change"));
+  EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
+            hibmpm::read_checkpoint(full / "checkpoint.bin").array("rigid_bodies", full));
+  r = run("run " + c + " --quiet --out " + plain.string() + opts + " --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  double reused = 0.0, restarted = 0.0;
+  for (double v : csv_column(full / "series.csv", "coupling_iterations")) reused += v;
+  for (double v : csv_column(plain / "series.csv", "coupling_iterations")) restarted += v;
+  std::printf("[ reuse ] fluid solves over 6 steps: %g with the carried factor, %g restarting it\n", reused, restarted);
+  EXPECT_LT(reused, restarted);
+}
+
 // The shipped soft sphere (a Mooney-Rivlin MPM solid) on a coarse grid: it falls faster every
 // step through the strong coupling, keeps its volume, resumes bit for bit, agrees on two ranks,
 // and stops cleanly near the boundary like a rigid body. 17 x 17 x 33 nodes, MPM cell 5 mm (with
