@@ -184,7 +184,7 @@ class Run {
     for (const auto& p : probes_)
       for (int c : p.components) columns.push_back(fmt::format("{}.{}", p.name, "puvw"[c]));
     for (const auto& c : bodies_->columns()) columns.push_back(c);
-    series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, solver_->time())
+    series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, sim_time())
                                                   : CsvSeries(comm_, out_ / "series.csv", columns));
     if (cfg_.output.pseudo_history) open_pseudo_history();
     writer_ = std::make_unique<StructuredWriter>(*si_grid_, out_ / "fields", "fields");

@@ -602,6 +602,26 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   EXPECT_TRUE(fs::exists(gap / "checkpoint.bin"));
 }
 
+// A run that dies after its last checkpoint (no stop checkpoint: killed, or a crash) has rows in
+// series.csv past it; the resume drops them and recomputes them once. The series' times are in
+// seconds, so the cut must be too (it once used the solver's scaled time and kept them).
+TEST(Cli, ResumeFromAnEarlierCheckpointRecomputesTheLaterRowsOnce) {
+  const fs::path out = scratch() / "resume_earlier";
+  fs::remove_all(out);
+  const std::string opts = " --quiet --set grid.nodes=[13,13,25] --set body[0].triangles=320";
+  Result r =
+      run("run " + shipped("tencate_E4.toml").string() + " --out " + out.string() + opts + " --set time.max_steps=3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path saved = scratch() / "resume_earlier_step3.bin";
+  fs::copy_file(out / "checkpoint.bin", saved, fs::copy_options::overwrite_existing);
+  r = run("run --resume " + out.string() + " --quiet --set time.max_steps=5");
+  ASSERT_EQ(r.code, 0) << r.output;
+  fs::copy_file(saved, out / "checkpoint.bin", fs::copy_options::overwrite_existing);  // as if it had died
+  r = run("run --resume " + out.string() + " --quiet --set time.max_steps=5");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(csv_column(out / "series.csv", "step"), (std::vector<double>{1, 2, 3, 4, 5}));
+}
+
 // coupling.reuse_relaxation carries Aitken's factor from step to step, so the checkpoint must
 // carry it too: a resumed run continues bit for bit, and the steps need fewer fluid solves.
 TEST(Cli, ReusedRelaxationFactorResumesBitIdentically) {
