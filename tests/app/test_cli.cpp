@@ -433,6 +433,11 @@ const char* const kSurfaceArrays = R"({"points": 162, "cells": 320,
     "point_data": {"velocity": {"components": 3}},
     "cell_data": {"pressure": {"components": 1}, "traction": {"components": 3}, "shear": {"components": 3}}})";
 
+// The shipped ten Cate sphere settling on a coarse grid, with outputs and checkpoints every 3 steps.
+const std::string kCoarseSettling =
+    " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
+    " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+
 const std::string kCoarseSphere =
     "--set grid.nodes=[33,25,25] --set grid.stretch_strength=[8.0,8.0,8.0] --set body[0].triangles=320";
 
@@ -546,9 +551,7 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   fs::remove_all(full);
   fs::remove_all(part);
   const std::string c = shipped("tencate_E4.toml").string();
-  const std::string opts =
-      " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
-      " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60 --set output.pseudo_history=true";
+  const std::string opts = kCoarseSettling + " --set output.pseudo_history=true";
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto t = csv_column(full / "series.csv", "time"), vz = csv_column(full / "series.csv", "sphere.vz");
@@ -628,9 +631,7 @@ TEST(Cli, ReusedRelaxationFactorResumesBitIdentically) {
   const fs::path full = scratch() / "reuse_full", part = scratch() / "reuse_part", plain = scratch() / "reuse_off";
   for (const fs::path& d : {full, part, plain}) fs::remove_all(d);
   const std::string c = shipped("tencate_E4.toml").string();
-  const std::string opts =
-      " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
-      " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+  const std::string& opts = kCoarseSettling;
   Result r = run("run " + c + " --quiet --out " + full.string() + opts +
                  " --set coupling.reuse_relaxation=true --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
