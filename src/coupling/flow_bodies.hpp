@@ -57,6 +57,8 @@ class FlowBodies {
   /// Non-empty once a rigid body came within coupling.wall_gap spacings of the domain boundary: the run
   /// ends there (no contact model yet).
   const std::string& stop_reason() const { return stop_reason_; }
+  /// The coupling's report of the last step (its sub-iterations: coupling_history.csv).
+  const CouplingReport& last_coupling() const { return last_coupling_; }
   /// Restart support of the coupled bodies (empty without them). restore() places them.
   std::vector<double> checkpoint() const;
   void restore(const std::vector<double>& data, const std::filesystem::path& file);

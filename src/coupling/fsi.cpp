@@ -54,6 +54,9 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     rep.fluid = solver.step(dt);
     rep.iterations = 1;
     rep.pseudo_iterations = rep.fluid.pseudo_iterations;
+    rep.sub_iterations.push_back({rep.fluid.pseudo_iterations,
+                                  rep.fluid.residual0 > 0.0 ? rep.fluid.residual / rep.fluid.residual0 : 0.0, 0.0,
+                                  0.0});
     s.load(solver);
     return rep;
   }
@@ -97,7 +100,10 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     for (std::size_t i = 0; i < w.size(); ++i) r[i] = w_new[i] - w[i];
     const double scale = std::max(norm(w_new), s.scale());
     rep.interface_change = scale > 0.0 ? norm(r) / scale : 0.0;
-    rep.history.push_back(rep.interface_change);
+    CouplingSubIteration& sub = rep.sub_iterations.emplace_back();
+    sub.pseudo_iterations = rep.fluid.pseudo_iterations;
+    sub.residual_rel = first_residual > 0.0 ? rep.fluid.residual / first_residual : 0.0;
+    sub.interface_change = rep.interface_change;
     if (rep.interface_change <= opt_.tolerance) break;
     if (k + 1 == opt_.max_iterations) {
       rep.converged = false;
@@ -107,8 +113,8 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
       w = quasi_newton_.next(w, w_new);
       continue;
     }
-    const double omega = aitken_.factor(r);
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] += omega * r[i];
+    sub.relaxation = aitken_.factor(r);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] += sub.relaxation * r[i];
   }
   return rep;
 }

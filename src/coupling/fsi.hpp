@@ -69,13 +69,21 @@ class AitkenRelaxation {
   std::vector<double> previous_;
 };
 
+/// One sub-iteration of a coupled step: what coupling_history.csv writes.
+struct CouplingSubIteration {
+  int pseudo_iterations = 0;    // of its fluid solve
+  double residual_rel = 0.0;    // that solve's last momentum residual over the step's first
+  double interface_change = 0;  // |G(W^k) - W^k| / scale, what the convergence test bounds
+  double relaxation = 0.0;      // Aitken's factor applied after it (0: the step ended, or IQN-ILS)
+};
+
 struct CouplingReport {
   int iterations = 0;           // fluid solves this step
   double interface_change = 0;  // last |W^{k+1} - W^k| / scale (0 for the explicit scheme)
   bool converged = true;
   StepReport fluid;             // of the last fluid solve
   int pseudo_iterations = 0;    // over every fluid solve of the step
-  std::vector<double> history;  // interface change of every sub-iteration
+  std::vector<CouplingSubIteration> sub_iterations;  // strong scheme: one per fluid solve
 };
 
 /// One coupled physical step on the stacked interface load W of any structure (rigid bodies'

@@ -187,6 +187,7 @@ class Run {
     series_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, out_ / "series.csv", columns, sim_time())
                                                   : CsvSeries(comm_, out_ / "series.csv", columns));
     if (cfg_.output.pseudo_history) open_pseudo_history();
+    if (cfg_.output.coupling_history) open_coupling_history();
     writer_ = std::make_unique<StructuredWriter>(*si_grid_, out_ / "fields", "fields");
     pvd_ = std::make_unique<TimeSeries>(comm_, out_, "fields");
     if (bodies_->count() > 0) surface_pvd_ = std::make_unique<TimeSeries>(comm_, out_, "surface");
@@ -303,6 +304,27 @@ class Run {
     });
   }
 
+  // output.coupling_history: a row per coupling sub-iteration, written after its step (at the
+  // step's time, so a resume drops the rows of the steps it recomputes).
+  void open_coupling_history() {
+    const std::vector<std::string> columns = {
+        "step", "sub_iteration", "pseudo_iterations", "residual_rel", "interface_change", "relaxation", "converged"};
+    const fs::path path = out_ / "coupling_history.csv";
+    coupling_history_ = std::make_unique<CsvSeries>(resume_ ? CsvSeries::resume(comm_, path, columns, sim_time())
+                                                            : CsvSeries(comm_, path, columns));
+  }
+
+  void append_coupling_history() {
+    const CouplingReport& r = bodies_->last_coupling();
+    const double step = double(solver_->step_count());
+    for (std::size_t k = 0; k < r.sub_iterations.size(); ++k) {
+      const CouplingSubIteration& s = r.sub_iterations[k];
+      const bool last = k + 1 == r.sub_iterations.size();
+      coupling_history_->append(sim_time(), {step, double(k), double(s.pseudo_iterations), s.residual_rel,
+                                             s.interface_change, s.relaxation, last && r.converged ? 1.0 : 0.0});
+    }
+  }
+
   // A left-handed or folded grid gives non-positive dual-cell volumes: refuse it.
   void check_cell_volumes() const {
     struct {
@@ -335,6 +357,7 @@ class Run {
       }
       bodies_->sample(*solver_);
       total_pseudo_ += last.pseudo_iterations;
+      if (coupling_history_) append_coupling_history();
       after_step(last);
       progress.update(solver_->step_count(), sim_time(), double(solver_->step_count()) / double(cap),
                       fmt::format("res {:.2e}  div {:.1e}  it {}", last.residual, last.divergence,
@@ -524,7 +547,7 @@ class Run {
   std::unique_ptr<Metrics> metrics_;
   std::unique_ptr<FluidSolver> solver_;
   std::vector<Probe> probes_;
-  std::unique_ptr<CsvSeries> series_, history_;
+  std::unique_ptr<CsvSeries> series_, history_, coupling_history_;
   long long history_step_ = -1;   // step (steady: pseudo iteration) of the last pseudo-history row
   int history_solve_ = 0;         // its fluid solve within the step
   double history_reference_ = 0;  // a steady run's first residual (residual_rel divides by it)

@@ -70,6 +70,7 @@ void read_output(const CaseFile& f, CaseConfig& c) {
   c.output.checkpoint_every = int(f.integer("output.checkpoint_every"));
   c.output.metrics = f.boolean("output.metrics");
   c.output.pseudo_history = f.boolean("output.pseudo_history");
+  c.output.coupling_history = f.boolean("output.coupling_history");
 }
 
 void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
@@ -234,6 +235,13 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     }
     c.bodies.push_back(b);
   }
+  const bool coupled = std::any_of(c.bodies.begin(), c.bodies.end(), [](const BodyConfig& b) {
+    return b.model == "rigid" || b.model == "mpm_solid" || b.model == "membrane";
+  });
+  if (f.boolean("output.coupling_history") && (c.solid_only || !coupled))
+    ck.fail(f.where("output.coupling_history"),
+            "'output.coupling_history' = true, but no body of this flow is moved by the coupling (body[].model "
+            "\"rigid\", \"mpm_solid\" or \"membrane\"): there is no coupling history to write");
 }
 
 }  // namespace

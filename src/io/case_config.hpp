@@ -94,6 +94,7 @@ struct OutputConfig {
   int field_every = 10, csv_every = 1, checkpoint_every = 100;
   bool metrics = false;
   bool pseudo_history = false;
+  bool coupling_history = false;
 };
 
 struct MonitorConfig {

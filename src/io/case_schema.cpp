@@ -406,6 +406,11 @@ std::vector<KeySpec> build_keys() {
           "pseudo iteration of every step and coupling sub-iteration) with its residual, divergence, "
           "update and the node of the largest momentum residual (columns under the output folder layout at the top "
           "of docs/case-reference.md)."));
+  k.push_back(key("output.coupling_history", T::boolean, "-", "false",
+                  "Also write `coupling_history.csv` (a case with bodies moved by the coupling): one row per "
+                  "coupling sub-iteration of every step with its fluid solve's "
+                  "pseudo iterations and residual, the interface change and Aitken's factor (columns under the "
+                  "output folder layout at the top of docs/case-reference.md)."));
   k.push_back(key("output.metrics", T::boolean, "-", "false",
                   "Also write the grid metrics (Jacobian, face areas) into the field files."));
 

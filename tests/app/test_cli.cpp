@@ -428,6 +428,44 @@ void expect_pseudo_history_matches_series(const fs::path& dir) {
   EXPECT_EQ(row, step.size());
 }
 
+// coupling_history.csv of the strongly coupled run in `dir` against its series.csv: per step one
+// row per fluid solve, numbered from 0, their pseudo iterations adding up to the step's; every row
+// but the last above the coupling tolerance and relaxed by Aitken's factor; the last one is the
+// step's coupling_change, below the tolerance and marked converged.
+void expect_coupling_history_matches_series(const fs::path& dir, double tolerance) {
+  const fs::path h = dir / "coupling_history.csv", series = dir / "series.csv";
+  const auto step = csv_column(h, "step"), sub = csv_column(h, "sub_iteration"),
+             it = csv_column(h, "pseudo_iterations");
+  const auto change = csv_column(h, "interface_change"), omega = csv_column(h, "relaxation");
+  const auto converged = csv_column(h, "converged"), rel = csv_column(h, "residual_rel");
+  const auto steps = csv_column(series, "step"), total = csv_column(series, "pseudo_iterations");
+  const auto solves = csv_column(series, "coupling_iterations"), last = csv_column(series, "coupling_change");
+  ASSERT_FALSE(step.empty());
+  std::size_t row = 0;
+  for (std::size_t n = 0; n < steps.size(); ++n) {
+    const std::size_t first = row;
+    double sum = 0.0;
+    for (; row < step.size() && step[row] == steps[n]; ++row) {
+      EXPECT_EQ(sub[row], double(row - first)) << "row " << row;
+      EXPECT_GE(rel[row], 0.0) << "row " << row;
+      sum += it[row];
+    }
+    ASSERT_GT(row, first) << "step " << steps[n];
+    EXPECT_EQ(double(row - first), solves[n]) << "step " << steps[n];
+    EXPECT_EQ(sum, total[n]) << "step " << steps[n];
+    EXPECT_EQ(change[row - 1], last[n]) << "step " << steps[n];
+    EXPECT_LE(change[row - 1], tolerance) << "step " << steps[n];
+    EXPECT_EQ(converged[row - 1], 1.0) << "step " << steps[n];
+    EXPECT_EQ(omega[row - 1], 0.0) << "step " << steps[n];
+    for (std::size_t k = first; k + 1 < row; ++k) {
+      EXPECT_GT(change[k], tolerance) << "row " << k;
+      EXPECT_NE(omega[k], 0.0) << "row " << k;
+      EXPECT_EQ(converged[k], 0.0) << "row " << k;
+    }
+  }
+  EXPECT_EQ(row, step.size());
+}
+
 // A 320-triangle sphere surface with every array the run writes, all finite.
 const char* const kSurfaceArrays = R"({"points": 162, "cells": 320,
     "point_data": {"velocity": {"components": 3}},
@@ -551,7 +589,7 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   fs::remove_all(full);
   fs::remove_all(part);
   const std::string c = shipped("tencate_E4.toml").string();
-  const std::string opts = kCoarseSettling + " --set output.pseudo_history=true";
+  const std::string opts = kCoarseSettling + " --set output.pseudo_history=true --set output.coupling_history=true";
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto t = csv_column(full / "series.csv", "time"), vz = csv_column(full / "series.csv", "sphere.vz");
@@ -568,11 +606,13 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
   expect_pseudo_history_matches_series(full);
+  expect_coupling_history_matches_series(full, 1e-3);
   const fs::path png = full / "convergence.png";
   EXPECT_EQ(plot_tool("plot_pseudo_history.py", (full / "pseudo_history.csv").string() + " " + png.string(), png), 0);
 
   expect_resume_matches(c + opts, full, part);
   EXPECT_EQ(slurp(part / "pseudo_history.csv"), slurp(full / "pseudo_history.csv"));
+  EXPECT_EQ(slurp(part / "coupling_history.csv"), slurp(full / "coupling_history.csv"));
   for (const char* col : {"sphere.z", "sphere.vz", "sphere.fz", "coupling_change"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
   EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
@@ -659,7 +699,7 @@ TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRa
   const std::string opts =
       " --set grid.nodes=[17,17,33] --set body[0].triangles=320 --set body[0].mpm.cell_size=0.005"
       " --set output.field_every=3 --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60"
-      " --set output.pseudo_history=true";
+      " --set output.pseudo_history=true --set output.coupling_history=true";
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto vz = csv_column(full / "series.csv", "sphere.vz"),
@@ -674,9 +714,11 @@ TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRa
   EXPECT_NE(slurp(full / "summary.json").find("\"unconverged_steps\": 0"), std::string::npos);
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
   expect_pseudo_history_matches_series(full);
+  expect_coupling_history_matches_series(full, 1e-3);
 
   expect_resume_matches(c + opts, full, part);
   EXPECT_EQ(slurp(part / "pseudo_history.csv"), slurp(full / "pseudo_history.csv"));
+  EXPECT_EQ(slurp(part / "coupling_history.csv"), slurp(full / "coupling_history.csv"));
   for (const char* col : {"sphere.z", "sphere.vz", "sphere.a1", "sphere.volume_change", "coupling_change"})
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
   EXPECT_EQ(hibmpm::read_checkpoint(part / "checkpoint.bin").array("rigid_bodies", part),
@@ -821,6 +863,7 @@ TEST(Cli, BadBodiesExit2NamingTheKeyAndWriteNothing) {
       {torus + " --set body[0].file=\"meshes/missing.stl\"", "does not exist"},
       {torus + " --set body[0].file=\"" + open_stl.string() + "\"", "not closed"},
       {two.string(), "bodies overlap"},
+      {sphere + " --set output.coupling_history=true", "output.coupling_history"},
   };
   for (const auto& c : cases) {
     fs::remove_all(out);
