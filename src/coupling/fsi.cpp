@@ -17,7 +17,9 @@ double AitkenRelaxation::factor(const std::vector<double>& r) {
       den += dr * dr;
     }
     if (den > 0.0) omega_ = -omega_ * num / den;
+    if (updates_ == 1 && usable(omega_)) carried_ = omega_;
   }
+  ++updates_;
   previous_ = r;
   return omega_;
 }

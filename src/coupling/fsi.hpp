@@ -36,7 +36,7 @@ struct CouplingOptions {
   int max_iterations = 30;
   double initial_relaxation = 0.5;  // omega_0 of Aitken's sequence, every step
   bool aitken = true;               // false: the constant factor initial_relaxation
-  /// Aitken: a step starts from the factor the last one ended with (initial_relaxation at first).
+  /// Aitken: a step starts from the first factor of the last step that computed one (initial_relaxation at first).
   bool reuse_relaxation = false;
   /// IQN-ILS (coupling/interface_quasi_newton.hpp) instead of Aitken after the first relaxed
   /// sub-iteration.
@@ -50,26 +50,33 @@ struct CouplingOptions {
 class AitkenRelaxation {
  public:
   explicit AitkenRelaxation(double omega0 = 0.5, bool dynamic = true)
-      : omega0_(omega0), omega_(omega0), dynamic_(dynamic) {}
-  /// A new sequence from omega_0, or (keep_factor) from the factor the last one ended with
-  /// where that is a usable relaxation, in (0, 2).
+      : omega0_(omega0), omega_(omega0), carried_(omega0), dynamic_(dynamic) {}
+  /// A new sequence from omega_0, or (keep_factor) from carried().
   void restart(bool keep_factor = false) {
     previous_.clear();
-    if (!keep_factor || !(omega_ > 0.0 && omega_ < 2.0)) omega_ = omega0_;
+    updates_ = 0;
+    omega_ = keep_factor ? carried_ : omega0_;
   }
   double current() const { return omega_; }
-  /// Restart support: the factor a continued run's next step starts from.
-  void set_current(double omega) { omega_ = omega; }
+  /// What a kept sequence starts from: the first dynamic factor of the last sequence that had
+  /// one, computed from its two largest residuals. For a linear map it is the optimal
+  /// 1 / (1 - slope); the later factors come from residuals near the evaluations' own noise
+  /// (an inexact fluid solve) and scatter. omega_0 until then.
+  double carried() const { return carried_; }
+  /// Restart support: the factor a continued run's next kept sequence starts from; one that is
+  /// no relaxation (outside (0, 2)) is replaced by omega_0.
+  void set_carried(double omega) { carried_ = usable(omega) ? omega : omega0_; }
   /// The relaxation factor for residual r (updates the sequence).
   double factor(const std::vector<double>& r);
 
  private:
-  double omega0_, omega_;
+  static bool usable(double omega) { return omega > 0.0 && omega < 2.0; }
+  double omega0_, omega_, carried_;
   bool dynamic_;
+  int updates_ = 0;  // factors handed out in this sequence
   std::vector<double> previous_;
 };
 
-/// One sub-iteration of a coupled step: what coupling_history.csv writes.
 struct CouplingSubIteration {
   int pseudo_iterations = 0;    // of its fluid solve
   double residual_rel = 0.0;    // that solve's last momentum residual over the step's first
@@ -107,10 +114,9 @@ class PartitionedStep {
   CouplingReport run(FluidSolver& solver, ImmersedBodies& ib, double dt, const std::vector<double>& w_n,
                      const std::vector<double>& w_nm1, const Structure& s);
   const CouplingOptions& options() const { return opt_; }
-  /// Aitken's current factor (coupling.reuse_relaxation starts the next step from it), for
-  /// checkpoints.
-  double relaxation() const { return aitken_.current(); }
-  void set_relaxation(double omega) { aitken_.set_current(omega); }
+  /// The Aitken factor coupling.reuse_relaxation starts the next step from, for checkpoints.
+  double relaxation() const { return aitken_.carried(); }
+  void set_relaxation(double omega) { aitken_.set_carried(omega); }
 
  private:
   struct SavedLevels;  // the fluid's levels n and n-1 and the last iterate (strong scheme)

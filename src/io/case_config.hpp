@@ -80,7 +80,7 @@ struct CouplingConfig {
   double wall_gap = 3.0;  // grid spacings
   std::string membrane_load = "balance";  // or "probes"
   bool quasi_newton = false;              // IQN-ILS instead of Aitken (strong scheme)
-  bool reuse_relaxation = false;          // Aitken: each step from the last step's factor
+  bool reuse_relaxation = false;          // Aitken: each step from the last step's first factor
 };
 
 struct TimeConfig {

@@ -368,8 +368,9 @@ std::vector<KeySpec> build_keys() {
                       0.0, 1.0));
   k.push_back(key("coupling.aitken", T::boolean, "-", "true", "Aitken update of the relaxation factor."));
   k.push_back(key("coupling.reuse_relaxation", T::boolean, "-", "false",
-                  "Strong scheme with Aitken: start every step from the factor the last step ended with instead "
-                  "of `relaxation` (the added mass that sets it changes little from step to step; docs/fsi.md)."));
+                  "Strong scheme with Aitken: start every step from the first Aitken factor of the last step "
+                  "that computed one instead of `relaxation` (the added mass that sets it changes little from "
+                  "step to step; docs/fsi.md)."));
   k.push_back(key("coupling.quasi_newton", T::boolean, "-", "false",
                   "Strong scheme: IQN-ILS (an inverse Jacobian fitted to the step's iterates) instead of Aitken "
                   "after the first relaxed sub-iteration; for membranes, whose many shape modes no single factor "

@@ -65,12 +65,34 @@ TEST(AitkenRelaxation, ReusingTheLastStepsFactorSavesAnUpdateOnTheNextStep) {
     EXPECT_EQ(restarted, 3) << "step " << step;  // omega_0, then Aitken's exact factor, then the check
     EXPECT_EQ(kept, step == 0 ? 3 : 2) << "step " << step;
   }
-  EXPECT_NEAR(reused.current(), 1.0 / (1.0 + J), 1e-12);
+  EXPECT_NEAR(reused.carried(), 1.0 / (1.0 + J), 1e-12);
   // A factor that is no relaxation (here negative) is not carried over.
   AitkenRelaxation odd(0.5);
-  odd.set_current(-0.3);
+  odd.set_carried(-0.3);
   odd.restart(true);
   EXPECT_EQ(odd.current(), 0.5);
+}
+
+// Once the residuals are down to the evaluations' own noise (an inexact fluid solve), Aitken's
+// later factors scatter; the factor carried to the next step is the first one, the slope of
+// the map from the two largest residuals.
+TEST(AitkenRelaxation, TheCarriedFactorIsTheFirstOneNotTheLastNoisyOne) {
+  const double J = 1.7, a = 1.0, noise = 1e-4;
+  AitkenRelaxation aitken(0.5);
+  aitken.restart(true);
+  double x = 0.0, first = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    const double eta = k < 2 ? 0.0 : noise * (k % 2 ? 1.0 : -0.2);  // exact until the first update
+    const double r = a - J * x - x + eta;
+    const double w = aitken.factor({r});
+    if (k == 1) first = w;
+    x += w * r;
+  }
+  EXPECT_NEAR(first, 1.0 / (1.0 + J), 1e-12);
+  EXPECT_EQ(aitken.carried(), first);
+  EXPECT_GT(std::fabs(aitken.current() - first), 0.05);  // the last factor scattered
+  aitken.restart(true);
+  EXPECT_EQ(aitken.current(), first);
 }
 
 struct Release {
