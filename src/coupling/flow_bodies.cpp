@@ -193,6 +193,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.initial_relaxation = c.coupling.relaxation;
   copt.aitken = c.coupling.aitken;
   copt.reuse_relaxation = c.coupling.reuse_relaxation;
+  copt.fluid_limited = c.coupling.fluid_limited;
   copt.quasi_newton = c.coupling.quasi_newton;
   copt.predictor = c.coupling.predictor;
   if (!mpm.empty()) {
@@ -313,6 +314,7 @@ void FlowBodies::record_coupling(const CouplingReport& r) {
   coupling_solves_ += r.iterations;
   ++coupling_steps_;
   coupling_unconverged_ += !r.converged;
+  coupling_fluid_limited_ += r.fluid_limited;
 }
 
 std::vector<double> FlowBodies::checkpoint() const {
@@ -462,6 +464,7 @@ Json FlowBodies::summary() const {
     cj["fluid_solves"] = (double)coupling_solves_;
     cj["fluid_solves_per_step"] = coupling_steps_ > 0 ? double(coupling_solves_) / double(coupling_steps_) : 0.0;
     cj["unconverged_steps"] = (double)coupling_unconverged_;
+    cj["fluid_limited_steps"] = (double)coupling_fluid_limited_;
     s["coupling"] = cj;
   }
   Json notes = Json::array();

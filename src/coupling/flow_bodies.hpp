@@ -102,7 +102,7 @@ class FlowBodies {
   std::vector<bool> start_with_flow_;    // per body: body[].start_with_flow
   std::vector<double> mean_radius_;      // per body: mean vertex distance from the centroid at t = 0
   CouplingReport last_coupling_;
-  long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0;
+  long long coupling_solves_ = 0, coupling_steps_ = 0, coupling_unconverged_ = 0, coupling_fluid_limited_ = 0;
   Aabb domain_;        // of the grid nodes (reference units): a rigid body must stay inside
   double h_near_ = 0;  // longest grid edge near the bodies at t = 0
   double wall_gap_ = 0;  // coupling.wall_gap in reference units

@@ -107,6 +107,10 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     sub.residual_rel = first_residual > 0.0 ? rep.fluid.residual / first_residual : 0.0;
     sub.interface_change = rep.interface_change;
     if (rep.interface_change <= opt_.tolerance) break;
+    if (opt_.fluid_limited && k > 0 && rep.fluid.pseudo_iterations == 0) {
+      rep.fluid_limited = true;
+      break;
+    }
     if (k + 1 == opt_.max_iterations) {
       rep.converged = false;
       break;

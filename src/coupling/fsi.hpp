@@ -38,6 +38,11 @@ struct CouplingOptions {
   bool aitken = true;               // false: the constant factor initial_relaxation
   /// Aitken: a step starts from the first factor of the last step that computed one (initial_relaxation at first).
   bool reuse_relaxation = false;
+  /// A sub-iteration after the first whose fluid solve needs no pseudo iteration (the fluid
+  /// already meets its tests for the new interface) ends the step: the load then changes only
+  /// through the IB values, not the fluid's response, and further sub-iterations re-evaluate
+  /// the same fluid state (CouplingReport::fluid_limited).
+  bool fluid_limited = false;
   /// IQN-ILS (coupling/interface_quasi_newton.hpp) instead of Aitken after the first relaxed
   /// sub-iteration.
   bool quasi_newton = false;
@@ -88,6 +93,7 @@ struct CouplingReport {
   int iterations = 0;           // fluid solves this step
   double interface_change = 0;  // last |W^{k+1} - W^k| / scale (0 for the explicit scheme)
   bool converged = true;
+  bool fluid_limited = false;   // ended by CouplingOptions::fluid_limited above the tolerance
   StepReport fluid;             // of the last fluid solve
   int pseudo_iterations = 0;    // over every fluid solve of the step
   std::vector<CouplingSubIteration> sub_iterations;  // strong scheme: one per fluid solve

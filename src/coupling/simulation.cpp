@@ -320,8 +320,11 @@ class Run {
     for (std::size_t k = 0; k < r.sub_iterations.size(); ++k) {
       const CouplingSubIteration& s = r.sub_iterations[k];
       const bool last = k + 1 == r.sub_iterations.size();
-      coupling_history_->append(sim_time(), {step, double(k), double(s.pseudo_iterations), s.residual_rel,
-                                             s.interface_change, s.relaxation, last && r.converged ? 1.0 : 0.0});
+      coupling_history_->append(
+          sim_time(), {step, double(k), double(s.pseudo_iterations), s.residual_rel, s.interface_change, s.relaxation,
+                       !last || !r.converged ? 0.0
+                       : r.fluid_limited     ? 2.0
+                                             : 1.0});
     }
   }
 

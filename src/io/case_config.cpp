@@ -438,7 +438,8 @@ CaseConfig build_case_config(const CaseFile& f) {
                 f.number("coupling.relaxation"),    int(f.integer("coupling.max_iterations")),
                 f.boolean("coupling.aitken"),       f.boolean("coupling.predictor"),
                 f.number("coupling.wall_gap"),      f.string("coupling.membrane_load"),
-                f.boolean("coupling.quasi_newton"), f.boolean("coupling.reuse_relaxation")};
+                f.boolean("coupling.quasi_newton"), f.boolean("coupling.reuse_relaxation"),
+                f.boolean("coupling.fluid_limited")};
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     if (c.time.steady && c.bodies[b].moving())
       ck.fail(f.where(fmt::format("body[{}].model", b)),

@@ -81,6 +81,7 @@ struct CouplingConfig {
   std::string membrane_load = "balance";  // or "probes"
   bool quasi_newton = false;              // IQN-ILS instead of Aitken (strong scheme)
   bool reuse_relaxation = false;          // Aitken: each step from the last step's first factor
+  bool fluid_limited = false;             // a sub-iteration whose fluid solve needs no iteration ends the step
 };
 
 struct TimeConfig {

@@ -371,6 +371,11 @@ std::vector<KeySpec> build_keys() {
                   "Strong scheme with Aitken: start every step from the first Aitken factor of the last step "
                   "that computed one instead of `relaxation` (the added mass that sets it changes little from "
                   "step to step; docs/fsi.md)."));
+  k.push_back(key("coupling.fluid_limited", T::boolean, "-", "false",
+                  "Strong scheme: end a step's sub-iterations once a fluid solve after the first needs no pseudo "
+                  "iteration (the fluid already meets its per-step tests for the new interface), even above "
+                  "`tolerance`: the coupling cannot get closer than the fluid solve's own accuracy (counted in "
+                  "summary.json `fluid_limited_steps`; docs/fsi.md)."));
   k.push_back(key("coupling.quasi_newton", T::boolean, "-", "false",
                   "Strong scheme: IQN-ILS (an inverse Jacobian fitted to the step's iterates) instead of Aitken "
                   "after the first relaxed sub-iteration; for membranes, whose many shape modes no single factor "

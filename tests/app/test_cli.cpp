@@ -431,8 +431,10 @@ void expect_pseudo_history_matches_series(const fs::path& dir) {
 // coupling_history.csv of the strongly coupled run in `dir` against its series.csv: per step one
 // row per fluid solve, numbered from 0, their pseudo iterations adding up to the step's; every row
 // but the last above the coupling tolerance and relaxed by Aitken's factor; the last one is the
-// step's coupling_change, below the tolerance and marked converged.
-void expect_coupling_history_matches_series(const fs::path& dir, double tolerance) {
+// step's coupling_change, below the tolerance and marked converged (1), or with
+// coupling.fluid_limited a later solve of no pseudo iteration (2), which no solve of the step
+// before it was.
+void expect_coupling_history_matches_series(const fs::path& dir, double tolerance, bool fluid_limited = false) {
   const fs::path h = dir / "coupling_history.csv", series = dir / "series.csv";
   const auto step = csv_column(h, "step"), sub = csv_column(h, "sub_iteration"),
              it = csv_column(h, "pseudo_iterations");
@@ -454,13 +456,21 @@ void expect_coupling_history_matches_series(const fs::path& dir, double toleranc
     EXPECT_EQ(double(row - first), solves[n]) << "step " << steps[n];
     EXPECT_EQ(sum, total[n]) << "step " << steps[n];
     EXPECT_EQ(change[row - 1], last[n]) << "step " << steps[n];
-    EXPECT_LE(change[row - 1], tolerance) << "step " << steps[n];
-    EXPECT_EQ(converged[row - 1], 1.0) << "step " << steps[n];
     EXPECT_EQ(omega[row - 1], 0.0) << "step " << steps[n];
+    if (converged[row - 1] == 2.0) {
+      EXPECT_TRUE(fluid_limited) << "step " << steps[n];
+      EXPECT_GT(row - 1, first) << "step " << steps[n];
+      EXPECT_EQ(it[row - 1], 0.0) << "step " << steps[n];
+      EXPECT_GT(change[row - 1], tolerance) << "step " << steps[n];
+    } else {
+      EXPECT_EQ(converged[row - 1], 1.0) << "step " << steps[n];
+      EXPECT_LE(change[row - 1], tolerance) << "step " << steps[n];
+    }
     for (std::size_t k = first; k + 1 < row; ++k) {
       EXPECT_GT(change[k], tolerance) << "row " << k;
       EXPECT_NE(omega[k], 0.0) << "row " << k;
       EXPECT_EQ(converged[k], 0.0) << "row " << k;
+      if (fluid_limited && k > first) EXPECT_GT(it[k], 0.0) << "row " << k;
     }
   }
   EXPECT_EQ(row, step.size());
@@ -686,6 +696,29 @@ TEST(Cli, ReusedRelaxationFactorResumesBitIdentically) {
   for (double v : csv_column(plain / "series.csv", "coupling_iterations")) restarted += v;
   std::printf("[ reuse ] fluid solves over 6 steps: %g with the carried factor, %g restarting it\n", reused, restarted);
   EXPECT_LT(reused, restarted);
+}
+
+// coupling.fluid_limited: a sub-iteration whose fluid solve needs no pseudo iteration ends the
+// step (the fluid cannot resolve a smaller change of the interface); on the coarse settling case
+// some steps end so, with fewer fluid solves than without, and summary.json counts them.
+TEST(Cli, FluidLimitedStepsEndAtTheFirstSolveOfNoIteration) {
+  const fs::path on = scratch() / "fluid_limited_on", off = scratch() / "fluid_limited_off";
+  for (const fs::path& d : {on, off}) fs::remove_all(d);
+  const std::string c = shipped("tencate_E4.toml").string();
+  const std::string opts = kCoarseSettling + " --set output.coupling_history=true --set time.max_steps=6";
+  Result r = run("run " + c + " --quiet --out " + on.string() + opts + " --set coupling.fluid_limited=true");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("run " + c + " --quiet --out " + off.string() + opts);
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_coupling_history_matches_series(on, 1e-3, true);
+  expect_coupling_history_matches_series(off, 1e-3);
+  int limited = 0;
+  for (double v : csv_column(on / "coupling_history.csv", "converged")) limited += v == 2.0;
+  EXPECT_GE(limited, 1);
+  EXPECT_NE(slurp(on / "summary.json").find("\"fluid_limited_steps\": " + std::to_string(limited)), std::string::npos)
+      << slurp(on / "summary.json");
+  EXPECT_LT(csv_column(on / "coupling_history.csv", "step").size(),
+            csv_column(off / "coupling_history.csv", "step").size());
 }
 
 // The shipped soft sphere (a Mooney-Rivlin MPM solid) on a coarse grid: it falls faster every
