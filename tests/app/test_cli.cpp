@@ -470,7 +470,9 @@ void expect_coupling_history_matches_series(const fs::path& dir, double toleranc
       EXPECT_GT(change[k], tolerance) << "row " << k;
       EXPECT_NE(omega[k], 0.0) << "row " << k;
       EXPECT_EQ(converged[k], 0.0) << "row " << k;
-      if (fluid_limited && k > first) EXPECT_GT(it[k], 0.0) << "row " << k;
+      if (fluid_limited && k > first) {
+        EXPECT_GT(it[k], 0.0) << "row " << k;
+      }
     }
   }
   EXPECT_EQ(row, step.size());
