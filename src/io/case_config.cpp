@@ -235,9 +235,8 @@ void read_bodies(Checks& ck, const CaseFile& f, CaseConfig& c) {
     }
     c.bodies.push_back(b);
   }
-  const bool coupled = std::any_of(c.bodies.begin(), c.bodies.end(), [](const BodyConfig& b) {
-    return b.model == "rigid" || b.model == "mpm_solid" || b.model == "membrane";
-  });
+  const bool coupled =
+      std::any_of(c.bodies.begin(), c.bodies.end(), [](const BodyConfig& b) { return b.coupled(); });
   if (f.boolean("output.coupling_history") && (c.solid_only || !coupled))
     ck.fail(f.where("output.coupling_history"),
             "'output.coupling_history' = true, but no body of this flow is moved by the coupling (body[].model "
@@ -250,7 +249,7 @@ bool BodyConfig::moving() const {
   const auto any = [](const std::array<std::string, 3>& f) {
     return std::any_of(f.begin(), f.end(), [](const std::string& e) { return !e.empty(); });
   };
-  return model == "rigid" || model == "mpm_solid" || model == "membrane" || velocity.norm() > 0.0 ||
+  return coupled() || velocity.norm() > 0.0 ||
          angular_velocity.norm() > 0.0 || any(velocity_function) || any(angular_velocity_function);
 }
 

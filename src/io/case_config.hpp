@@ -125,7 +125,9 @@ struct BodyConfig {
   bool subcycling = true;
   double pressure = 0.0, ramp_time = 0.0, ramp_onset = 0.0;
   double volume_stretch = 1.0;  // a membrane in a flow: its enclosed volume grows to volume_stretch^3 times
-  /// Prescribed motion, or a body whose motion the coupling integrates (rigid, MPM, membrane).
+  /// Its motion is integrated by the FSI coupling (rigid, MPM solid, membrane).
+  bool coupled() const { return model == "rigid" || model == "mpm_solid" || model == "membrane"; }
+  /// Prescribed motion, or coupled().
   bool moving() const;
 };
 
