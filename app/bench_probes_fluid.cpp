@@ -4,9 +4,11 @@
 // updates per second, and its place under the roofline of this machine: the
 // STREAM triad bandwidth and the peak flop rate measured in the same run.
 // `scaling`: multigrid cycles of the 129^3 cube on one rank and on all, and
-// the memory per node. Run under mpirun for 2 ranks.
+// the memory per node, one thread per rank. Run under mpirun for 2 ranks. `threads`: the
+// same cycle on one rank with one thread and with the rank's threads.
 #include <fmt/format.h>
 #include <mpi.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +19,7 @@
 #include "bench_probes.hpp"
 #include "fluid/verification.hpp"
 #include "grid/metrics.hpp"
+#include "grid/threads.hpp"
 
 namespace hibmpm {
 namespace {
@@ -92,6 +95,8 @@ const bool residual_probe = register_bench(
                                       std::sin(5 * x[2]) * x[0]};
        });
        FlowState r(*c.grid, "bench_R_");
+       // One thread: the triad and the flop probes measure one core.
+       const ScopedThreadCount one_core(1);
        const double nodes = double(c.grid->node_count());
        const double rect = nodes / median_seconds(comm, 15, [&] { c.solver->compute_residual(r); });
        // The general kernel on the same grid: its work does not depend on the metric values.
@@ -129,7 +134,8 @@ double resident_bytes() {
 struct CycleCost {
   double seconds = 0.0, bytes_per_node = 0.0;
 };
-CycleCost multigrid_cycle_cost(MPI_Comm comm, int n) {
+CycleCost multigrid_cycle_cost(MPI_Comm comm, int n, int threads) {
+  const ScopedThreadCount count(threads);
   const double rss0 = resident_bytes();
   verification::FlowCase c = verification::make_lid_cavity(comm, n, verification::lid_cavity_params(1000.0), 1.5);
   c.solver->solve_steady(2, 0.0);  // warm-up: every buffer allocated
@@ -150,7 +156,7 @@ const bool scaling_probe = register_bench(
        MPI_Comm_split(comm, mpi_rank(comm) == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
        CycleCost one;
        if (alone != MPI_COMM_NULL) {
-         one = multigrid_cycle_cost(alone, n);
+         one = multigrid_cycle_cost(alone, n, 1);
          MPI_Comm_free(&alone);
        }
        MPI_Bcast(&one.seconds, 1, MPI_DOUBLE, 0, comm);
@@ -160,9 +166,32 @@ const bool scaling_probe = register_bench(
                         {"scaling_grid_nodes", double(n) * n * n}};
        const int ranks = mpi_size(comm);
        if (ranks > 1) {
-         const CycleCost all = multigrid_cycle_cost(comm, n);
+         const CycleCost all = multigrid_cycle_cost(comm, n, 1);
          out.push_back({fmt::format("multigrid_cycle_s_{}_ranks", ranks), all.seconds});
          out.push_back({fmt::format("speedup_{}_ranks", ranks), one.seconds / all.seconds});
+       }
+       return out;
+     }});
+
+const bool threads_probe = register_bench(
+    {"threads",
+     "OpenMP threads inside a rank: the FAS V-cycle of the steady 129^3 cube on rank 0 with one thread and with "
+     "the rank's threads (OMP_NUM_THREADS, else its cores; one under mpirun on a full node)",
+     [](MPI_Comm comm) {
+       const int n = 129, threads = omp_get_max_threads();
+       MPI_Comm alone = MPI_COMM_NULL;
+       MPI_Comm_split(comm, mpi_rank(comm) == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+       double seconds[2] = {0.0, 0.0};
+       if (alone != MPI_COMM_NULL) {
+         seconds[0] = multigrid_cycle_cost(alone, n, 1).seconds;
+         if (threads > 1) seconds[1] = multigrid_cycle_cost(alone, n, threads).seconds;
+         MPI_Comm_free(&alone);
+       }
+       MPI_Bcast(seconds, 2, MPI_DOUBLE, 0, comm);
+       BenchNumbers out;  // the thread count itself is in every bench report (threads_per_rank)
+       if (threads > 1) {
+         out.push_back({fmt::format("multigrid_cycle_s_{}_threads", threads), seconds[1]});
+         out.push_back({fmt::format("speedup_{}_threads", threads), seconds[0] / seconds[1]});
        }
        return out;
      }});

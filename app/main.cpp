@@ -10,6 +10,7 @@
 #include "coupling/flow_bodies.hpp"
 #include "coupling/simulation.hpp"
 #include "grid/petsc.hpp"
+#include "grid/threads.hpp"
 #include "io/case_config.hpp"
 #include "io/case_file.hpp"
 #include "io/case_schema.hpp"
@@ -75,6 +76,7 @@ int cmd_bench(bool json, const std::vector<std::string>& names) {
     }
   }
   out["ranks"] = mpi_size(PETSC_COMM_WORLD);
+  out["threads_per_rank"] = omp_get_max_threads();
   if (is_root() && json) std::cout << out.dump() << "\n";
   return kExitOk;
 }
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
   int petsc_argc = 1;
   char** petsc_argv = argv;
   hibmpm::PetscSession petsc(&petsc_argc, &petsc_argv);
+  hibmpm::configure_threads(PETSC_COMM_WORLD);
 
   CLI::App app{"hibmpm: hybrid immersed boundary and material point method for 3D fluid-structure interaction"};
   app.require_subcommand(1);

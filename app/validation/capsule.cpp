@@ -69,11 +69,13 @@ const CapsuleSetup kNearlySpherical{
     "56x71x56 (d/h 14, walls at 5 a), 2420 triangles"};
 
 // G = 5 (cases/capsule_G5.toml): the capsule thins to 2.3 spacings at d/h 10, where the quick grid
-// stops at gamma t = 1.75; the full row has d/h 15 (3.4 spacings at that thickness) to gamma t = 3,
-// with the full G = 0.05 row's triangles and beta, and the quick row's membrane mass.
+// stops at gamma t = 1.75; the full row has d/h 15 with the full G = 0.05 row's triangles and beta,
+// and the quick row's membrane mass. It stops at gamma t = 2.15, the last step under the
+// pseudo-iteration cap, with the short semi-axis at 2.95 spacings (in a run to 3 the steps from
+// 2.2 end at the cap and the surface folds in the step to 2.35).
 const CapsuleSetup kStronglyDeformed{"capsule_G5.toml",
                                      1.75,
-                                     3.0,
+                                     2.15,
                                      {"grid.nodes=[90,46,45]", "body[0].triangles=2420", "solver.beta=20000.0"},
                                      "60x31x30 (d/h 10, walls at 3 a, period 12 a), 1280 triangles",
                                      "90x46x45 (d/h 15, walls at 3 a, period 12 a), 2420 triangles"};

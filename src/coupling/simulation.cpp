@@ -1,6 +1,7 @@
 #include "coupling/simulation.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -518,6 +519,7 @@ class Run {
       grid["rank_grid"] = Json::Array{rg[0], rg[1], rg[2]};
       s["grid"] = grid;
       s["ranks"] = mpi_size(comm_);
+      s["threads_per_rank"] = omp_get_max_threads();
       Json sc = Json::object();
       sc["length_m"] = scale_.length;
       sc["velocity_m_per_s"] = scale_.velocity;

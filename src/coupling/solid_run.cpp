@@ -1,6 +1,7 @@
 #include "coupling/solid_run.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -216,6 +217,7 @@ class SolidRun {
       s["status"] = status;
       s["mode"] = "solid-only";
       s["ranks"] = mpi_size(comm_);
+      s["threads_per_rank"] = omp_get_max_threads();
       s["steps"] = (double)steps;
       s["solid_substeps"] = (double)substeps;
       s["time_s"] = t;

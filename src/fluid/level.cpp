@@ -8,6 +8,7 @@
 #include "fluid/residual.hpp"
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
+#include "grid/threads.hpp"
 
 namespace hibmpm {
 
@@ -57,7 +58,9 @@ void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool 
     for (int c = 0; c < 4; ++c) {
       double* __restrict rc = res[c].data();
       const double* __restrict fc = (*forcing)[c].data();
-      for (std::size_t o = 0; o < res[c].size(); ++o) rc[o] += fc[o];
+      for_index_chunks(res[c].size(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t o = b; o < e; ++o) rc[o] += fc[o];
+      });
     }
   if (has_ib_ && prm.ib_volume_flux_correction) correct_ib_volume_flux(*metrics_, ib_faces_, prm, q, res);
   if (!fluid_volumes_.empty()) remove_mass_imbalance(*metrics_, flags, fluid_volumes_, !closed_, res);
@@ -88,29 +91,34 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
     const double alpha = kRungeKuttaAlpha[stage];
     const double a0 = (!pb.steady && prm.point_implicit) ? pb.bdf.a0 : 0.0;
     double upd = 0.0;
-    for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-        const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-        const int n = ob.extent(0);
-        const double* __restrict fl = fluid + o;
-        const double* __restrict dt = dtv_.data() + o;
-        const double* __restrict v = vol + o;
-        for (int c = 0; c < 4; ++c) {
-          double* __restrict x = q[c].data() + o;
-          const double* __restrict x0 = q0_[c].data() + o;
-          const double* __restrict rc = r[c].data() + o;
-          const double a0c = c == 0 ? 0.0 : a0;  // the BDF term acts on the momentum only
-          for (int i = 0; i < n; ++i) {
-            const double adt = alpha * dt[i];
-            x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
+    for_plane_slabs(ob, [&](int k0, int k1) {
+      double slab_upd = 0.0;
+      for (int k = k0; k < k1; ++k)
+        for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+          const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+          const int n = ob.extent(0);
+          const double* __restrict fl = fluid + o;
+          const double* __restrict dt = dtv_.data() + o;
+          const double* __restrict v = vol + o;
+          for (int c = 0; c < 4; ++c) {
+            double* __restrict x = q[c].data() + o;
+            const double* __restrict x0 = q0_[c].data() + o;
+            const double* __restrict rc = r[c].data() + o;
+            const double a0c = c == 0 ? 0.0 : a0;  // the BDF term acts on the momentum only
+            for (int i = 0; i < n; ++i) {
+              const double adt = alpha * dt[i];
+              x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
+            }
+            // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
+            // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
+            // times smaller than div_tol.
+            if (stage == 3 && c > 0)
+              for (int i = 0; i < n; ++i) slab_upd = std::max(slab_upd, fl[i] * std::fabs(x[i] - x0[i]));
           }
-          // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
-          // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
-          // times smaller than div_tol.
-          if (stage == 3 && c > 0)
-            for (int i = 0; i < n; ++i) upd = std::max(upd, fl[i] * std::fabs(x[i] - x0[i]));
         }
-      }
+#pragma omp critical(hibmpm_rk_update_max)
+      upd = std::max(upd, slab_upd);
+    });
     if (stage == 3 && update) MPI_Allreduce(&upd, update, 1, MPI_DOUBLE, MPI_MAX, g.comm());
     apply_boundaries(bcs, pb);
   }

@@ -4,6 +4,7 @@
 
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
+#include "grid/threads.hpp"
 
 namespace hibmpm {
 
@@ -81,7 +82,7 @@ std::vector<Int3> Multigrid::coarse_sizes() const {
 void inject_state(const FlowState& fine, FlowState& coarse) {
   const Grid& cg = coarse.p.grid();
   const Grid& fg = fine.p.grid();
-  for_each(cg.owned(), [&](int i, int j, int k) {
+  parallel_for_each(cg.owned(), [&](int i, int j, int k) {
     const auto oc = cg.offset(i, j, k), of = fg.offset(2 * i, 2 * j, 2 * k);
     for (int c = 0; c < 4; ++c) coarse[c].data()[oc] = fine[c].data()[of];
   });
@@ -93,7 +94,7 @@ void restrict_residual(const FlowState& fr, const NodeFlags& coarse_flags, FlowS
   const std::ptrdiff_t s[3] = {fg.stride(0), fg.stride(1), fg.stride(2)};
   static constexpr double w[3] = {0.5, 1.0, 0.5};
   out.fill(0.0);
-  for_each(cg.owned(), [&](int i, int j, int k) {
+  parallel_for_each(cg.owned(), [&](int i, int j, int k) {
     const auto oc = cg.offset(i, j, k);
     if (!coarse_flags.is_fluid(oc)) return;
     const auto of = fg.offset(2 * i, 2 * j, 2 * k);
@@ -112,7 +113,7 @@ void prolong_correction(const FlowState& dc, const NodeFlags& fine_flags, FlowSt
   const Grid& cg = dc.p.grid();
   const Grid& fg = fine.p.grid();
   const std::ptrdiff_t s[3] = {cg.stride(0), cg.stride(1), cg.stride(2)};
-  for_each(fg.owned(), [&](int i, int j, int k) {
+  parallel_for_each(fg.owned(), [&](int i, int j, int k) {
     const auto of = fg.offset(i, j, k);
     if (!fine_flags.is_fluid(of)) return;
     // Fine node i sits on coarse node i/2 (even) or between (i-1)/2 and (i+1)/2 (odd).
@@ -246,8 +247,9 @@ void Multigrid::visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, 
   for (int comp = 0; comp < 4; ++comp) {
     double* f = (*lv.forcing)[comp].data();
     const double* r = lv.r[comp].data();
-    for (std::size_t o = 0; o < lv.r[comp].size(); ++o)
-      f[o] = kind[o] == std::uint8_t(NodeKind::fluid) ? f[o] - r[o] : 0.0;
+    for_index_chunks(lv.r[comp].size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t o = b; o < e; ++o) f[o] = kind[o] == std::uint8_t(NodeKind::fluid) ? f[o] - r[o] : 0.0;
+    });
   }
   const int visits = (l + 1 < coarse_.size()) ? cycle_index : 1;
   for (int v = 0; v < visits; ++v) {
@@ -259,7 +261,9 @@ void Multigrid::visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, 
     double* d = dq[comp].data();
     const double* a = lv.q[comp].data();
     const double* b = (*lv.q_start)[comp].data();
-    for (std::size_t o = 0; o < dq[comp].size(); ++o) d[o] = a[o] - b[o];
+    for_index_chunks(dq[comp].size(), [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t o = lo; o < hi; ++o) d[o] = a[o] - b[o];
+    });
   }
   prolong_correction(dq, finer.flags, finer.q);
   finer.apply_boundaries(bcs, pb);

@@ -7,6 +7,7 @@
 #include "fluid/flags.hpp"
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
+#include "grid/threads.hpp"
 
 namespace hibmpm {
 
@@ -27,25 +28,24 @@ void local_pseudo_time_step(const Metrics& m, const NodeFlags& flags, const Flui
   const std::uint8_t* kind = flags.data();
   double* __restrict out = dtv.data();
   const Box& ob = g.owned();
-  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-      std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-      for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
-        if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
-        double lam = 0.0, s2 = 0.0;
-        for (int l = 0; l < 3; ++l) {
-          const double ax = A[l][0][o], ay = A[l][1][o], az = A[l][2][o];
-          const double un = ax * U[o] + ay * V[o] + az * W[o];
-          const double a2 = ax * ax + ay * ay + az * az;
-          lam += std::fabs(un) + std::sqrt(un * un + beta * a2);
-          s2 += a2;
-        }
-        const double v = vol[o];
-        double dtau = 1.0 / (lam * inv_cfl / v + s2 * inv_vnn_re / (v * v));
-        dtau = std::min(dtau, dt_clip);
-        out[o] = dtau / v;
+  for_each_row(ob, [&](int j, int k) {
+    std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+    for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
+      if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
+      double lam = 0.0, s2 = 0.0;
+      for (int l = 0; l < 3; ++l) {
+        const double ax = A[l][0][o], ay = A[l][1][o], az = A[l][2][o];
+        const double un = ax * U[o] + ay * V[o] + az * W[o];
+        const double a2 = ax * ax + ay * ay + az * az;
+        lam += std::fabs(un) + std::sqrt(un * un + beta * a2);
+        s2 += a2;
       }
+      const double v = vol[o];
+      double dtau = 1.0 / (lam * inv_cfl / v + s2 * inv_vnn_re / (v * v));
+      dtau = std::min(dtau, dt_clip);
+      out[o] = dtau / v;
     }
+  });
 }
 
 double residual_smoothing_epsilon(const FluidParams& prm) {
@@ -72,14 +72,13 @@ void smooth_residual(const NodeFlags& flags, double eps, int sweeps, FlowState& 
       const double* __restrict b = rhs[c].data();
       const double* __restrict x0 = (*from)[c].data();
       double* __restrict x = (*to)[c].data();
-      for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-        for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-          std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-          for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
-            const double nb = x0[o - s0] + x0[o + s0] + x0[o - s1] + x0[o + s1] + x0[o - s2] + x0[o + s2];
-            x[o] = fluid[o] != 0.0 ? (b[o] + eps * nb) * inv_diag : 0.0;
-          }
+      for_each_row(ob, [&](int j, int k) {
+        std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+        for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
+          const double nb = x0[o - s0] + x0[o + s0] + x0[o - s1] + x0[o + s1] + x0[o - s2] + x0[o + s2];
+          x[o] = fluid[o] != 0.0 ? (b[o] + eps * nb) * inv_diag : 0.0;
         }
+      });
     }
     std::swap(from, to);
   }

@@ -10,6 +10,7 @@
 #include "fluid/flags.hpp"
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
+#include "grid/threads.hpp"
 
 namespace hibmpm {
 
@@ -181,11 +182,10 @@ struct FluxWorkspace {
 };
 
 template <bool Rect>
-void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, const double* vol, const double force[3],
-                     const PhysicalTimeTerm* tt, FlowState& r) {
-  const Box b = interior_box(g);
+void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, int k_first, int k_end,
+                             const double* fluid, const double* vol, const double force[3], const PhysicalTimeTerm* tt,
+                             FlowState& r) {
   const int n0 = b.extent(0), n1 = b.extent(1);
-  if (n0 <= 0 || n1 <= 0 || b.extent(2) <= 0) return;
   thread_local FluxWorkspace w;  // grows to the largest grid, then reused: no allocation per call
   w.size(n0, n1);
   double* zlo[4] = {w.z[0][0], w.z[0][1], w.z[0][2], w.z[0][3]};
@@ -193,9 +193,9 @@ void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, c
   double* R[4] = {r.p.data(), r.u.data(), r.v.data(), r.w.data()};
   for (int j = 0; j < n1; ++j) {
     double* row[4] = {zlo[0] + j * n0, zlo[1] + j * n0, zlo[2] + j * n0, zlo[3] + j * n0};
-    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, b.lo[2] - 1), n0, row, w.closure);
+    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, k_first - 1), n0, row, w.closure);
   }
-  for (int k = b.lo[2]; k < b.hi[2]; ++k) {
+  for (int k = k_first; k < k_end; ++k) {
     double* ylo[4] = {w.y[0][0], w.y[0][1], w.y[0][2], w.y[0][3]};
     double* yhi[4] = {w.y[1][0], w.y[1][1], w.y[1][2], w.y[1][3]};
     face_fluxes<1, Rect>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo, w.closure);
@@ -246,26 +246,38 @@ void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, c
   }
 }
 
+template <bool Rect>
+void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, const double* vol, const double force[3],
+                     const PhysicalTimeTerm* tt, FlowState& r) {
+  const Box b = interior_box(g);
+  // Each thread's slab of planes starts with the z-faces below its first plane: one plane of
+  // faces evaluated twice per thread boundary.
+  for_plane_slabs(b, [&](int k_first, int k_end) {
+    fused_flux_sums_of_slab<Rect>(g, in, b, k_first, k_end, fluid, vol, force, tt, r);
+  });
+}
+
 // R = 0 on the owned nodes outside the interior box (boundary nodes of non-periodic faces),
-// row by row, so that the cost is that of the boundary.
+// row by row, so that the cost is that of the boundary. Node by node: the runs are a node or
+// two long on most rows, where a call of std::fill costs more than the stores.
 void zero_boundary_nodes(const Grid& g, FlowState& r) {
   const Box& ob = g.owned();
   const Box ib = interior_box(g);
-  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-      const bool inner_row = j >= ib.lo[1] && j < ib.hi[1] && k >= ib.lo[2] && k < ib.hi[2];
-      const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-      auto zero = [&](int from, int to) {
-        for (int c = 0; c < 4; ++c)
-          std::fill(r[c].data() + o + (from - ob.lo[0]), r[c].data() + o + (to - ob.lo[0]), 0.0);
-      };
-      if (!inner_row) {
-        zero(ob.lo[0], ob.hi[0]);
-      } else {
-        zero(ob.lo[0], ib.lo[0]);
-        zero(ib.hi[0], ob.hi[0]);
-      }
+  double* R[4] = {r.p.data(), r.u.data(), r.v.data(), r.w.data()};
+  for_each_row(ob, [&](int j, int k) {
+    const bool inner_row = j >= ib.lo[1] && j < ib.hi[1] && k >= ib.lo[2] && k < ib.hi[2];
+    const std::ptrdiff_t o = g.offset(0, j, k);
+    auto zero = [&](int from, int to) {
+      for (int c = 0; c < 4; ++c)
+        for (int i = from; i < to; ++i) R[c][o + i] = 0.0;
+    };
+    if (!inner_row) {
+      zero(ob.lo[0], ob.hi[0]);
+    } else {
+      zero(ob.lo[0], ib.lo[0]);
+      zero(ib.hi[0], ob.hi[0]);
     }
+  });
 }
 
 FluxInputs flux_inputs(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm,
@@ -339,13 +351,13 @@ namespace {
 double masked_sum(const Grid& g, const double* __restrict mask, const double* __restrict x) {
   const Box& ob = g.owned();
   const int n = ob.extent(0);
-  double s = 0.0;
-  for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-    for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-      const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-#pragma omp simd reduction(+ : s)
-      for (int i = 0; i < n; ++i) s += mask[o + i] * x[o + i];
-    }
+  double s = sum_over_rows(ob, [&](int j, int k) {
+    const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+    double row = 0.0;
+#pragma omp simd reduction(+ : row)
+    for (int i = 0; i < n; ++i) row += mask[o + i] * x[o + i];
+    return row;
+  });
   MPI_Allreduce(MPI_IN_PLACE, &s, 1, MPI_DOUBLE, MPI_SUM, g.comm());
   return s;
 }
@@ -380,11 +392,10 @@ void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, const std::
     if (open_outside || !(volumes[0] > 0.0)) return;
     const double mean = masked_sum(g, mask, rp) / volumes[0];
     const int n = ob.extent(0);
-    for (int k = ob.lo[2]; k < ob.hi[2]; ++k)
-      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-        const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-        for (int i = 0; i < n; ++i) rp[o + i] -= mask[o + i] * vol[o + i] * mean;
-      }
+    for_each_row(ob, [&](int j, int k) {
+      const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+      for (int i = 0; i < n; ++i) rp[o + i] -= mask[o + i] * vol[o + i] * mean;
+    });
     return;
   }
   std::vector<double> mean = region_sums(flags, rp);

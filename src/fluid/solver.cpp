@@ -8,6 +8,7 @@
 
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
+#include "grid/threads.hpp"
 #include "util/errors.hpp"
 
 namespace hibmpm {
@@ -63,20 +64,36 @@ void FluidSolver::compute_residual(FlowState& r) {
 FluidSolver::Norms FluidSolver::residual_norms(const FlowState& r) const {
   const Grid& g = *grid_;
   const double* vol = metrics_->volume.data();
-  double res = 0.0, div = 0.0;
-  Int3 where{0, 0, 0};
-  for_each(g.owned(), [&](int i, int j, int k) {
-    const auto o = g.offset(i, j, k);
-    if (!fine_.flags.is_fluid(o)) return;
-    double rv = std::max({std::fabs(r.u.data()[o]), std::fabs(r.v.data()[o]), std::fabs(r.w.data()[o])}) / vol[o];
-    double dv = std::fabs(r.p.data()[o]) / (params_.beta * vol[o]);
-    if (!std::isfinite(rv) || !std::isfinite(dv)) rv = dv = std::numeric_limits<double>::infinity();
-    if (rv > res || (rv == res && std::isinf(rv) && where == Int3{0, 0, 0})) {
-      res = rv;
-      where = {i, j, k};
+  struct Worst {
+    double res = 0.0, div = 0.0;
+    Int3 where{0, 0, 0};
+    void take(double rv, double dv, const Int3& at) {
+      if (rv > res || (rv == res && std::isinf(rv) && where == Int3{0, 0, 0})) {
+        res = rv;
+        where = at;
+      }
+      div = std::max(div, dv);
     }
-    div = std::max(div, dv);
+  };
+  const Box& ob = g.owned();
+  // Per plane, then folded in plane order: the same node is reported whatever the thread count.
+  const std::vector<Worst> planes = per_plane<Worst>(ob, [&](int k) {
+    Worst w;
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j)
+      for (int i = ob.lo[0]; i < ob.hi[0]; ++i) {
+        const auto o = g.offset(i, j, k);
+        if (!fine_.flags.is_fluid(o)) continue;
+        double rv = std::max({std::fabs(r.u.data()[o]), std::fabs(r.v.data()[o]), std::fabs(r.w.data()[o])}) / vol[o];
+        double dv = std::fabs(r.p.data()[o]) / (params_.beta * vol[o]);
+        if (!std::isfinite(rv) || !std::isfinite(dv)) rv = dv = std::numeric_limits<double>::infinity();
+        w.take(rv, dv, {i, j, k});
+      }
+    return w;
   });
+  Worst all;
+  for (const Worst& w : planes) all.take(w.res, w.div, w.where);
+  const double res = all.res, div = all.div;
+  const Int3 where = all.where;
   struct {
     double v;
     int rank;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "grid/grid.hpp"
+#include "grid/threads.hpp"
 
 namespace hibmpm {
 
@@ -21,9 +22,14 @@ Field::Field(const Grid& grid, std::string name, double value) : grid_(&grid), n
   fill(value);
 }
 
-void Field::fill(double v) { std::fill(data_, data_ + size_, v); }
+void Field::fill(double v) {
+  for_index_chunks(size_, [&](std::size_t b, std::size_t e) { std::fill(data_ + b, data_ + e, v); });
+}
 
-void Field::copy_from(const Field& other) { std::copy(other.data_, other.data_ + size_, data_); }
+void Field::copy_from(const Field& other) {
+  for_index_chunks(size_,
+                   [&](std::size_t b, std::size_t e) { std::copy(other.data_ + b, other.data_ + e, data_ + b); });
+}
 
 void Field::exchange() { exchange({this}); }
 
@@ -31,6 +37,10 @@ void Field::exchange(std::initializer_list<Field*> fields) {
   // One field at a time: a DMDA has a single local-to-local scatter, and
   // PETSc 3.18 refuses a second Begin on it before the first End.
   for (Field* f : fields) {
+    // One rank and no periodic axis: no ghost takes a value from the scatter (PETSc leaves the
+    // ghosts beyond a non-periodic face to the boundary conditions), which would only copy
+    // every owned node onto itself.
+    if (f->grid_->alone_without_seams()) continue;
     HIBMPM_PETSC(DMLocalToLocalBegin(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
     HIBMPM_PETSC(DMLocalToLocalEnd(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
   }

@@ -36,6 +36,10 @@ Grid::Grid(MPI_Comm comm, const GridLayout& layout, const CoordinateMap& map) : 
           fmt::format("too many ranks for {} nodes in direction {}: each rank needs at least {} nodes", layout_.n[d],
                       d, kGhost));
 
+  int ranks_total = 1;
+  MPI_Comm_size(comm_, &ranks_total);
+  alone_without_seams_ = ranks_total == 1 && !layout_.periodic[0] && !layout_.periodic[1] && !layout_.periodic[2];
+
   const char* names[3] = {"x", "y", "z"};
   for (int c = 0; c < 3; ++c) coords_[c] = std::make_unique<Field>(*this, names[c]);
   for_each(owned_, [&](int i, int j, int k) {

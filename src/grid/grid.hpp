@@ -42,6 +42,8 @@ class Grid {
   const GridLayout& layout() const { return layout_; }
   const Int3& n() const { return layout_.n; }
   bool periodic(int d) const { return layout_.periodic[d]; }
+  /// One rank and no periodic axis: the halo exchange has nothing to do.
+  bool alone_without_seams() const { return alone_without_seams_; }
   long long node_count() const { return 1LL * layout_.n[0] * layout_.n[1] * layout_.n[2]; }
 
   const Box& owned() const { return owned_; }
@@ -75,6 +77,7 @@ class Grid {
 
   MPI_Comm comm_;
   GridLayout layout_;
+  bool alone_without_seams_ = false;
   DMHandle dm_;
   Box owned_, ghosted_;
   std::array<std::unique_ptr<Field>, 3> coords_;
