@@ -145,6 +145,20 @@ CycleCost multigrid_cycle_cost(MPI_Comm comm, int n, int threads) {
   return out;
 }
 
+// The cycle cost of the 129^3 cube on rank 0 alone (the other ranks wait), known to all ranks.
+CycleCost multigrid_cycle_cost_on_rank_zero(MPI_Comm comm, int n, int threads) {
+  MPI_Comm alone = MPI_COMM_NULL;
+  MPI_Comm_split(comm, mpi_rank(comm) == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
+  CycleCost cost;
+  if (alone != MPI_COMM_NULL) {
+    cost = multigrid_cycle_cost(alone, n, threads);
+    MPI_Comm_free(&alone);
+  }
+  MPI_Bcast(&cost.seconds, 1, MPI_DOUBLE, 0, comm);
+  MPI_Bcast(&cost.bytes_per_node, 1, MPI_DOUBLE, 0, comm);
+  return cost;
+}
+
 const bool scaling_probe = register_bench(
     {"scaling",
      "strong scaling of the steady 129^3 lid-driven cube (Re = 1000, FAS multigrid V-cycles): the cycle on rank 0 "
@@ -152,15 +166,7 @@ const bool scaling_probe = register_bench(
      [](MPI_Comm comm) {
        const int n = 129;
        // One rank alone first (the others wait), then all of them, in the same run.
-       MPI_Comm alone = MPI_COMM_NULL;
-       MPI_Comm_split(comm, mpi_rank(comm) == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
-       CycleCost one;
-       if (alone != MPI_COMM_NULL) {
-         one = multigrid_cycle_cost(alone, n, 1);
-         MPI_Comm_free(&alone);
-       }
-       MPI_Bcast(&one.seconds, 1, MPI_DOUBLE, 0, comm);
-       MPI_Bcast(&one.bytes_per_node, 1, MPI_DOUBLE, 0, comm);
+       const CycleCost one = multigrid_cycle_cost_on_rank_zero(comm, n, 1);
        BenchNumbers out{{"multigrid_cycle_s_1_rank", one.seconds},
                         {"memory_bytes_per_node", one.bytes_per_node},
                         {"scaling_grid_nodes", double(n) * n * n}};
@@ -179,19 +185,12 @@ const bool threads_probe = register_bench(
      "the rank's threads (OMP_NUM_THREADS, else its cores; one under mpirun on a full node)",
      [](MPI_Comm comm) {
        const int n = 129, threads = omp_get_max_threads();
-       MPI_Comm alone = MPI_COMM_NULL;
-       MPI_Comm_split(comm, mpi_rank(comm) == 0 ? 0 : MPI_UNDEFINED, 0, &alone);
-       double seconds[2] = {0.0, 0.0};
-       if (alone != MPI_COMM_NULL) {
-         seconds[0] = multigrid_cycle_cost(alone, n, 1).seconds;
-         if (threads > 1) seconds[1] = multigrid_cycle_cost(alone, n, threads).seconds;
-         MPI_Comm_free(&alone);
-       }
-       MPI_Bcast(seconds, 2, MPI_DOUBLE, 0, comm);
        BenchNumbers out;  // the thread count itself is in every bench report (threads_per_rank)
        if (threads > 1) {
-         out.push_back({fmt::format("multigrid_cycle_s_{}_threads", threads), seconds[1]});
-         out.push_back({fmt::format("speedup_{}_threads", threads), seconds[0] / seconds[1]});
+         const double one = multigrid_cycle_cost_on_rank_zero(comm, n, 1).seconds;
+         const double all = multigrid_cycle_cost_on_rank_zero(comm, n, threads).seconds;
+         out.push_back({fmt::format("multigrid_cycle_s_{}_threads", threads), all});
+         out.push_back({fmt::format("speedup_{}_threads", threads), one / all});
        }
        return out;
      }});

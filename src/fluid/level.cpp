@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "fluid/pseudo_time.hpp"
 #include "fluid/residual.hpp"
@@ -90,35 +91,34 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
     // (1 + alpha dtau a0) (Q^(k) - Q^(0)) = -alpha dtau / V  Rbar*
     const double alpha = kRungeKuttaAlpha[stage];
     const double a0 = (!pb.steady && prm.point_implicit) ? pb.bdf.a0 : 0.0;
-    double upd = 0.0;
-    for_plane_slabs(ob, [&](int k0, int k1) {
-      double slab_upd = 0.0;
-      for (int k = k0; k < k1; ++k)
-        for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
-          const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-          const int n = ob.extent(0);
-          const double* __restrict fl = fluid + o;
-          const double* __restrict dt = dtv_.data() + o;
-          const double* __restrict v = vol + o;
-          for (int c = 0; c < 4; ++c) {
-            double* __restrict x = q[c].data() + o;
-            const double* __restrict x0 = q0_[c].data() + o;
-            const double* __restrict rc = r[c].data() + o;
-            const double a0c = c == 0 ? 0.0 : a0;  // the BDF term acts on the momentum only
-            for (int i = 0; i < n; ++i) {
-              const double adt = alpha * dt[i];
-              x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
-            }
-            // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
-            // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
-            // times smaller than div_tol.
-            if (stage == 3 && c > 0)
-              for (int i = 0; i < n; ++i) slab_upd = std::max(slab_upd, fl[i] * std::fabs(x[i] - x0[i]));
+    // Per plane the largest velocity update (order-free, so any thread count gives the same).
+    const std::vector<double> plane_update = per_plane<double>(ob, [&](int k) {
+      double plane_upd = 0.0;
+      for (int j = ob.lo[1]; j < ob.hi[1]; ++j) {
+        const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+        const int n = ob.extent(0);
+        const double* __restrict fl = fluid + o;
+        const double* __restrict dt = dtv_.data() + o;
+        const double* __restrict v = vol + o;
+        for (int c = 0; c < 4; ++c) {
+          double* __restrict x = q[c].data() + o;
+          const double* __restrict x0 = q0_[c].data() + o;
+          const double* __restrict rc = r[c].data() + o;
+          const double a0c = c == 0 ? 0.0 : a0;  // the BDF term acts on the momentum only
+          for (int i = 0; i < n; ++i) {
+            const double adt = alpha * dt[i];
+            x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
           }
+          // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
+          // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
+          // times smaller than div_tol.
+          if (stage == 3 && c > 0)
+            for (int i = 0; i < n; ++i) plane_upd = std::max(plane_upd, fl[i] * std::fabs(x[i] - x0[i]));
         }
-#pragma omp critical(hibmpm_rk_update_max)
-      upd = std::max(upd, slab_upd);
+      }
+      return plane_upd;
     });
+    const double upd = plane_update.empty() ? 0.0 : *std::max_element(plane_update.begin(), plane_update.end());
     if (stage == 3 && update) MPI_Allreduce(&upd, update, 1, MPI_DOUBLE, MPI_MAX, g.comm());
     apply_boundaries(bcs, pb);
   }

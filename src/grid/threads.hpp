@@ -14,8 +14,8 @@ namespace hibmpm {
 
 /// Threads per rank: OMP_NUM_THREADS when it is set, else the cores this rank may run on shared
 /// among the ranks of its node (mpirun binds a rank to its core, so under mpirun on a full node
-/// that is one thread per rank; a plain run gets every core). Collective; returns the count.
-int configure_threads(MPI_Comm comm);
+/// that is one thread per rank; a plain run gets every core). Collective.
+void configure_threads(MPI_Comm comm);
 
 /// Sets the thread count of the parallel regions for its lifetime (benchmarks, tests).
 class ScopedThreadCount {
