@@ -34,16 +34,9 @@ void Field::copy_from(const Field& other) {
 void Field::exchange() { exchange({this}); }
 
 void Field::exchange(std::initializer_list<Field*> fields) {
-  // One field at a time: a DMDA has a single local-to-local scatter, and
-  // PETSc 3.18 refuses a second Begin on it before the first End.
-  for (Field* f : fields) {
-    // One rank and no periodic axis: no ghost takes a value from the scatter (PETSc leaves the
-    // ghosts beyond a non-periodic face to the boundary conditions), which would only copy
-    // every owned node onto itself.
-    if (f->grid_->alone_without_seams()) continue;
-    HIBMPM_PETSC(DMLocalToLocalBegin(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
-    HIBMPM_PETSC(DMLocalToLocalEnd(f->grid_->dm(), f->local_.get(), INSERT_VALUES, f->local_.get()));
-  }
+  // All fields in flight at once: the grid's star forest keys each broadcast by its array.
+  for (Field* f : fields) f->grid_->begin_ghost_exchange(f->data_);
+  for (Field* f : fields) f->grid_->end_ghost_exchange(f->data_);
 }
 
 namespace {

@@ -32,7 +32,7 @@ class Field {
   void copy_from(const Field& other);
   /// Replaces the ghost values of interior and periodic neighbours by their owners' values.
   void exchange();
-  /// Exchanges several fields, one after the other (PETSc allows one scatter in flight per DMDA).
+  /// Exchanges several fields, all in flight at once.
   static void exchange(std::initializer_list<Field*> fields);
 
   /// Owned values in natural order (i fastest) on rank 0; empty elsewhere.

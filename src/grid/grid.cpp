@@ -36,9 +36,7 @@ Grid::Grid(MPI_Comm comm, const GridLayout& layout, const CoordinateMap& map) : 
           fmt::format("too many ranks for {} nodes in direction {}: each rank needs at least {} nodes", layout_.n[d],
                       d, kGhost));
 
-  int ranks_total = 1;
-  MPI_Comm_size(comm_, &ranks_total);
-  alone_without_seams_ = ranks_total == 1 && !layout_.periodic[0] && !layout_.periodic[1] && !layout_.periodic[2];
+  build_ghost_exchange();
 
   const char* names[3] = {"x", "y", "z"};
   for (int c = 0; c < 3; ++c) coords_[c] = std::make_unique<Field>(*this, names[c]);
@@ -48,6 +46,74 @@ Grid::Grid(MPI_Comm comm, const GridLayout& layout, const CoordinateMap& map) : 
     for (int c = 0; c < 3; ++c) coords_[c]->data()[o] = p[c];
   });
   fill_ghost_coordinates();
+}
+
+void Grid::build_ghost_exchange() {
+  // Every rank's owned low corner and ghosted box, to find the owner of a ghost
+  // node and its offset in the owner's local array.
+  constexpr int kInts = 9;
+  const int ranks = mpi_size(comm_);
+  std::array<int, kInts> mine{};
+  for (int d = 0; d < 3; ++d) {
+    mine[d] = owned_.lo[d];
+    mine[3 + d] = ghosted_.lo[d];
+    mine[6 + d] = ghosted_.hi[d];
+  }
+  std::vector<int> all(kInts * std::size_t(ranks));
+  MPI_Allgather(mine.data(), kInts, MPI_INT, all.data(), kInts, MPI_INT, comm_);
+  auto of = [&](int rank, int what, int d) { return all[std::size_t(kInts) * rank + 3 * what + d]; };
+  // The owned boxes form a tensor product of per-direction ranges: a rank is
+  // found from the position of its owned box's low corner in each direction.
+  std::array<std::vector<int>, 3> starts;
+  for (int d = 0; d < 3; ++d) {
+    for (int r = 0; r < ranks; ++r) starts[d].push_back(of(r, 0, d));
+    std::sort(starts[d].begin(), starts[d].end());
+    starts[d].erase(std::unique(starts[d].begin(), starts[d].end()), starts[d].end());
+  }
+  auto slot = [&](int d, int index) {
+    return int(std::upper_bound(starts[d].begin(), starts[d].end(), index) - starts[d].begin()) - 1;
+  };
+  const Int3 slots{int(starts[0].size()), int(starts[1].size()), int(starts[2].size())};
+  auto slot_index = [&](const int s[3]) { return (std::size_t(s[2]) * slots[1] + s[1]) * slots[0] + s[0]; };
+  std::vector<int> rank_at(std::size_t{1} * slots[0] * slots[1] * slots[2], -1);
+  for (int r = 0; r < ranks; ++r) {
+    const int s[3] = {slot(0, of(r, 0, 0)), slot(1, of(r, 0, 1)), slot(2, of(r, 0, 2))};
+    rank_at[slot_index(s)] = r;
+  }
+
+  // Leaves: this rank's ghosts that have an owner (inside the domain, or
+  // wrapped across a periodic seam); roots: the owners' ghosted local arrays.
+  std::vector<PetscInt> leaves;
+  std::vector<PetscSFNode> roots;
+  for_each(ghosted_, [&](int i, int j, int k) {
+    if (owned_.contains(i, j, k)) return;
+    int g[3] = {i, j, k}, s[3];
+    for (int d = 0; d < 3; ++d) {
+      if (g[d] < 0 || g[d] >= layout_.n[d]) {
+        if (!layout_.periodic[d]) return;  // beyond a non-periodic face: the boundary conditions' node
+        g[d] = (g[d] + layout_.n[d]) % layout_.n[d];
+      }
+      s[d] = slot(d, g[d]);
+    }
+    const int owner = rank_at[slot_index(s)];
+    std::ptrdiff_t at = 0;  // Grid::offset on the owner
+    for (int d = 2; d >= 0; --d) at = at * (of(owner, 2, d) - of(owner, 1, d)) + (g[d] - of(owner, 1, d));
+    leaves.push_back(PetscInt(offset(i, j, k)));
+    roots.push_back({PetscInt(owner), PetscInt(at)});
+  });
+  HIBMPM_PETSC(PetscSFCreate(comm_, ghost_exchange_.out()));
+  HIBMPM_PETSC(PetscSFSetGraph(ghost_exchange_.get(), PetscInt(local_size()), PetscInt(leaves.size()), leaves.data(),
+                               PETSC_COPY_VALUES, roots.data(), PETSC_COPY_VALUES));
+  HIBMPM_PETSC(PetscSFSetUp(ghost_exchange_.get()));
+}
+
+void Grid::begin_ghost_exchange(double* local) const {
+  // Roots and leaves share the array: the owned entries are only read and the ghosts only written.
+  HIBMPM_PETSC(PetscSFBcastBegin(ghost_exchange_.get(), MPIU_SCALAR, local, local, MPI_REPLACE));
+}
+
+void Grid::end_ghost_exchange(double* local) const {
+  HIBMPM_PETSC(PetscSFBcastEnd(ghost_exchange_.get(), MPIU_SCALAR, local, local, MPI_REPLACE));
 }
 
 void Grid::fill_ghost_coordinates() {

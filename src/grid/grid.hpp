@@ -42,8 +42,11 @@ class Grid {
   const GridLayout& layout() const { return layout_; }
   const Int3& n() const { return layout_.n; }
   bool periodic(int d) const { return layout_.periodic[d]; }
-  /// One rank and no periodic axis: the halo exchange has nothing to do.
-  bool alone_without_seams() const { return alone_without_seams_; }
+  /// Starts (Begin) and completes (End) copying the owners' values into the ghost nodes of a
+  /// ghosted local array of this grid: ghosts of neighbour ranks and across periodic seams.
+  /// Several arrays may be in flight at once; ghosts beyond a non-periodic face are untouched.
+  void begin_ghost_exchange(double* local) const;
+  void end_ghost_exchange(double* local) const;
   long long node_count() const { return 1LL * layout_.n[0] * layout_.n[1] * layout_.n[2]; }
 
   const Box& owned() const { return owned_; }
@@ -73,13 +76,14 @@ class Grid {
   std::array<std::vector<int>, 3> ownership() const;
 
  private:
+  void build_ghost_exchange();
   void fill_ghost_coordinates();
 
   MPI_Comm comm_;
   GridLayout layout_;
-  bool alone_without_seams_ = false;
   DMHandle dm_;
   Box owned_, ghosted_;
+  PetscSFHandle ghost_exchange_;
   std::array<std::unique_ptr<Field>, 3> coords_;
 };
 

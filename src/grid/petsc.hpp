@@ -2,6 +2,7 @@
 // Thin RAII over the PETSc objects we use, so that physics code never calls
 // PetscObjectDestroy by hand and every PETSc error becomes a C++ exception.
 #include <petscdmda.h>
+#include <petscsf.h>
 
 #include <utility>
 
@@ -45,6 +46,7 @@ class PetscHandle {
 using DMHandle = PetscHandle<DM, DMDestroy>;
 using VecHandle = PetscHandle<Vec, VecDestroy>;
 using VecScatterHandle = PetscHandle<VecScatter, VecScatterDestroy>;
+using PetscSFHandle = PetscHandle<PetscSF, PetscSFDestroy>;
 
 /// PetscInitialize/PetscFinalize for the lifetime of main().
 class PetscSession {

@@ -1,7 +1,7 @@
 // A grid operation gives the same numbers on any number of ranks: metrics and
 // a discrete divergence on the distributed grid (PETSC_COMM_WORLD), gathered
 // to rank 0, against the same grid built on PETSC_COMM_SELF there. Run by
-// CTest on 1 rank and under mpirun on 2, for decompositions across each
+// CTest on 1 rank and under mpirun on 2 and 4, for decompositions across each
 // direction, periodic and not.
 #include <gtest/gtest.h>
 
@@ -145,7 +145,7 @@ TEST_P(Decomposition, GridOperationsMatchTheSerialGrid) {
 }
 
 TEST_P(Decomposition, ExchangeFillsNeighbourAndPeriodicGhosts) {
-  const Int3 n{8, 7, 6};
+  const Int3 n{9, 8, 8};  // at least 2 nodes a rank on 4 ranks along any direction
   GridRecipe r = cartesian_grid(n, Vec3::Zero(), Vec3(1.0, 1.0, 1.0), {true, false, true});
   r.layout.ranks = decomposition(GetParam());
   const Grid g(PETSC_COMM_WORLD, r.layout, r.map);
@@ -159,7 +159,10 @@ TEST_P(Decomposition, ExchangeFillsNeighbourAndPeriodicGhosts) {
   // Every ghost inside the domain in the non-periodic direction holds its
   // owner's value exactly (tolerance 0: the values are copied, not computed).
   for_each(g.ghosted(), [&](int i, int j, int k) {
-    if (j < 0 || j >= n[1]) return;  // beyond a non-periodic face: not the exchange's business
+    if (j < 0 || j >= n[1]) {  // beyond a non-periodic face: left to the boundary conditions
+      EXPECT_EQ(a(i, j, k), -1.0) << "at " << i << " " << j << " " << k;
+      return;
+    }
     const int wi = (i + n[0]) % n[0], wk = (k + n[2]) % n[2];
     EXPECT_EQ(a(i, j, k), natural(wi, j, wk)) << "at " << i << " " << j << " " << k;
     EXPECT_EQ(b(i, j, k), -2.0 * natural(wi, j, wk)) << "at " << i << " " << j << " " << k;
