@@ -149,62 +149,68 @@ bool kinds_ok(const NodeFlags& flags, const CellStencil& st, bool fluid_only, st
   return true;
 }
 
+// The 4^3 cells whose lower corner lies within 2 index steps of a node, as offsets of that
+// corner, nearest cell centre first. Ties keep the k, j, i loop order: a fixed order gives a
+// deterministic choice on shared faces, where the interpolants of both cells agree anyway.
+// Built once instead of sorted at every probe (a tenth of the stencil build).
+constexpr std::array<Int3, 64> kNearCellsFirst = [] {
+  std::array<std::pair<int, int>, 64> key{};  // (squared distance in half steps, loop position)
+  int n = 0;
+  for (int c = -2; c < 2; ++c)
+    for (int b = -2; b < 2; ++b)
+      for (int a = -2; a < 2; ++a, ++n)
+        key[n] = {(2 * a + 1) * (2 * a + 1) + (2 * b + 1) * (2 * b + 1) + (2 * c + 1) * (2 * c + 1), n};
+  std::sort(key.begin(), key.end());
+  std::array<Int3, 64> cells{};
+  for (int m = 0; m < 64; ++m) cells[m] = {key[m].second % 4 - 2, key[m].second / 4 % 4 - 2, key[m].second / 16 - 2};
+  return cells;
+}();
 }  // namespace
 
-CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p, int radius) {
+CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p) {
   CellStencil out;
   const Box& gb = g.ghosted();
   std::array<double, 8> N;
   std::array<Vec3, 8> dN;
   std::array<Vec3, 8> xc;
-  // Cells ordered by their index distance from `near` (fixed order: deterministic choice on
-  // shared faces, where the interpolants of both cells agree anyway).
-  std::vector<std::pair<int, Int3>> cand;
-  for (int c = near[2] - radius; c < near[2] + radius; ++c)
-    for (int b = near[1] - radius; b < near[1] + radius; ++b)
-      for (int a = near[0] - radius; a < near[0] + radius; ++a) {
-        const int da = std::abs(2 * (a - near[0]) + 1), db = std::abs(2 * (b - near[1]) + 1),
-                  dc = std::abs(2 * (c - near[2]) + 1);
-        cand.push_back({da * da + db * db + dc * dc, Int3{a, b, c}});
+  for (const Int3& d : kNearCellsFirst) {
+    const Int3 lo{near[0] + d[0], near[1] + d[1], near[2] + d[2]};
+    if (!gb.contains(lo[0], lo[1], lo[2]) || !gb.contains(lo[0] + 1, lo[1] + 1, lo[2] + 1)) continue;
+    Aabb box;
+    for (int q = 0; q < 8; ++q) {
+      xc[q] = g.x(lo[0] + (q & 1), lo[1] + ((q >> 1) & 1), lo[2] + ((q >> 2) & 1));
+      box.add(xc[q]);
+    }
+    const double tol = 1e-10 * (box.hi - box.lo).norm();
+    if (((p.array() < box.lo.array() - tol) || (p.array() > box.hi.array() + tol)).any()) continue;
+    Vec3 xi(0.5, 0.5, 0.5);
+    bool ok = false;
+    for (int it = 0; it < 30; ++it) {
+      shape(xi, N, dN);
+      Vec3 r = -p;
+      Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+      for (int q = 0; q < 8; ++q) {
+        r += N[q] * xc[q];
+        J += xc[q] * dN[q].transpose();
       }
-  std::stable_sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  for (const auto& [key, lo] : cand) {
-          if (!gb.contains(lo[0], lo[1], lo[2]) || !gb.contains(lo[0] + 1, lo[1] + 1, lo[2] + 1)) continue;
-          Aabb box;
-          for (int q = 0; q < 8; ++q) {
-            xc[q] = g.x(lo[0] + (q & 1), lo[1] + ((q >> 1) & 1), lo[2] + ((q >> 2) & 1));
-            box.add(xc[q]);
-          }
-          const double tol = 1e-10 * (box.hi - box.lo).norm();
-          if (((p.array() < box.lo.array() - tol) || (p.array() > box.hi.array() + tol)).any()) continue;
-          Vec3 xi(0.5, 0.5, 0.5);
-          bool ok = false;
-          for (int it = 0; it < 30; ++it) {
-            shape(xi, N, dN);
-            Vec3 r = -p;
-            Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
-            for (int q = 0; q < 8; ++q) {
-              r += N[q] * xc[q];
-              J += xc[q] * dN[q].transpose();
-            }
-            const Vec3 dxi = J.fullPivLu().solve(-r);
-            xi += dxi;
-            if (!xi.allFinite() || xi.cwiseAbs().maxCoeff() > 10.0) break;
-            if (dxi.cwiseAbs().maxCoeff() < 1e-14) {
-              ok = true;
-              break;
-            }
-          }
-          if (!ok || (xi.array() < -1e-10).any() || (xi.array() > 1.0 + 1e-10).any()) continue;
-          xi = xi.cwiseMax(0.0).cwiseMin(1.0);
-          shape(xi, N, dN);
-          for (int q = 0; q < 8; ++q) {
-            out.offset[q] = g.offset(lo[0] + (q & 1), lo[1] + ((q >> 1) & 1), lo[2] + ((q >> 2) & 1));
-            out.weight[q] = N[q];
-          }
-          out.corner = lo;
-          out.valid = true;
-          return out;
+      const Vec3 dxi = J.fullPivLu().solve(-r);
+      xi += dxi;
+      if (!xi.allFinite() || xi.cwiseAbs().maxCoeff() > 10.0) break;
+      if (dxi.cwiseAbs().maxCoeff() < 1e-14) {
+        ok = true;
+        break;
+      }
+    }
+    if (!ok || (xi.array() < -1e-10).any() || (xi.array() > 1.0 + 1e-10).any()) continue;
+    xi = xi.cwiseMax(0.0).cwiseMin(1.0);
+    shape(xi, N, dN);
+    for (int q = 0; q < 8; ++q) {
+      out.offset[q] = g.offset(lo[0] + (q & 1), lo[1] + ((q >> 1) & 1), lo[2] + ((q >> 2) & 1));
+      out.weight[q] = N[q];
+    }
+    out.corner = lo;
+    out.valid = true;
+    return out;
   }
   return out;
 }
@@ -236,7 +242,7 @@ IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, con
     bool found = false;
     for (double lam = opt.probe_start; lam <= opt.probe_max + 1e-12; lam += opt.probe_step) {
       const double s = t.d_b + lam * hb;
-      const CellStencil st = locate_in_cells(g, ib.ijk, t.x_g + s * t.normal, 2);
+      const CellStencil st = locate_in_cells(g, ib.ijk, t.x_g + s * t.normal);
       if (!st.valid) continue;
       // the IB node itself may sit in the cell of its own probe: then it is not all-fluid
       if (kinds_ok(flags, st, true, region) || (!opt.require_all_fluid && kinds_ok(flags, st, false, region))) {
@@ -262,7 +268,7 @@ IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, con
     }
     if (opt.profile == ReconstructionOptions::Profile::quadratic && t.stencil.valid) {
       t.s_2 = 2.0 * t.s_c - t.d_b;
-      t.stencil_2 = locate_in_cells(g, ib.ijk, t.x_g + t.s_2 * t.normal, 2);
+      t.stencil_2 = locate_in_cells(g, ib.ijk, t.x_g + t.s_2 * t.normal);
       if (t.stencil_2.valid && !kinds_ok(flags, t.stencil_2, false, region)) t.stencil_2.valid = false;
       if (!t.stencil_2.valid) ++local.linear_only;
     }
@@ -478,15 +484,15 @@ SurfaceTraction surface_traction(const Grid& g, const NodeFlags& flags, const Fl
     // other side (its corners lie up to sqrt(3) h from the probe): step out until it does not.
     double de = d;
     Vec3 xe = x1[e];
-    CellStencil s1 = locate_in_cells(g, near_node[e], xe, 2);
+    CellStencil s1 = locate_in_cells(g, near_node[e], xe);
     for (int k = 1; k <= 4 && !(s1.valid && kinds_ok(flags, s1, false, region)); ++k) {
       de = d * (1.0 + 0.2 * k);
       xe = xm[m] + de * nm[e];
-      s1 = locate_in_cells(g, near_node[e], xe, 2);
+      s1 = locate_in_cells(g, near_node[e], xe);
     }
     if (!s1.valid || !kinds_ok(flags, s1, false, region)) continue;
     const Vec3 x2 = xm[m] + 2.0 * de * nm[e];
-    const CellStencil s2 = locate_in_cells(g, near_node[e], x2, 2);
+    const CellStencil s2 = locate_in_cells(g, near_node[e], x2);
     const bool two = s2.valid && kinds_ok(flags, s2, false, region);
     double p1, p2;
     Vec3 v1, v2;

@@ -98,10 +98,11 @@ struct CellStencil {
   Int3 corner{0, 0, 0};                    // lower corner (global index)
   bool valid = false;
 };
-/// Locates p in the cells with lower corner within `radius` index steps of `near` (ghosted
-/// patch only) by Newton inversion of the trilinear map; the first cell (fixed order) whose
-/// local coordinates lie in [0, 1]^3 (tolerance 1e-10). Invalid stencil if none.
-CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p, int radius = 2);
+/// Locates p in the cells with lower corner within 2 index steps of `near` (ghosted patch
+/// only; the reach of the ghost layers) by Newton inversion of the trilinear map; the first
+/// cell (nearest first, fixed order) whose local coordinates lie in [0, 1]^3 (tolerance
+/// 1e-10). Invalid stencil if none.
+CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p);
 
 struct ReconstructionStats {
   long long ib_nodes = 0;
