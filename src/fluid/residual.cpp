@@ -362,15 +362,25 @@ double masked_sum(const Grid& g, const double* __restrict mask, const double* __
   return s;
 }
 
-// Per region: the sum over the owned fluid nodes of all ranks of x. Collective.
+// Per region: the sum over the owned fluid nodes of all ranks of x, formed per plane and
+// added in plane order (the same on any thread count, like masked_sum). Collective.
 std::vector<double> region_sums(const NodeFlags& flags, const double* __restrict x) {
   const Grid& g = flags.grid();
-  std::vector<double> s(std::size_t(flags.region_count()), 0.0);
+  const std::size_t regions = std::size_t(flags.region_count());
   const double* __restrict mask = flags.fluid_mask();
-  for_each(g.owned(), [&](int i, int j, int k) {
-    const auto o = g.offset(i, j, k);
-    s[flags.region(o)] += mask[o] * x[o];
+  const Box& ob = g.owned();
+  const std::vector<std::vector<double>> plane = per_plane<std::vector<double>>(ob, [&](int k) {
+    std::vector<double> sum(regions, 0.0);
+    for (int j = ob.lo[1]; j < ob.hi[1]; ++j)
+      for (int i = ob.lo[0]; i < ob.hi[0]; ++i) {
+        const auto o = g.offset(i, j, k);
+        sum[flags.region(o)] += mask[o] * x[o];
+      }
+    return sum;
   });
+  std::vector<double> s(regions, 0.0);
+  for (const std::vector<double>& p : plane)
+    for (std::size_t a = 0; a < regions; ++a) s[a] += p[a];
   MPI_Allreduce(MPI_IN_PLACE, s.data(), int(s.size()), MPI_DOUBLE, MPI_SUM, g.comm());
   return s;
 }
@@ -401,7 +411,7 @@ void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, const std::
   std::vector<double> mean = region_sums(flags, rp);
   for (std::size_t a = 0; a < mean.size(); ++a) mean[a] = volumes[a] > 0.0 ? mean[a] / volumes[a] : 0.0;
   if (open_outside) mean[0] = 0.0;  // an open face fixes the pressure level of region 0
-  for_each(ob, [&](int i, int j, int k) {
+  parallel_for_each(ob, [&](int i, int j, int k) {
     const auto o = g.offset(i, j, k);
     rp[o] -= mask[o] * vol[o] * mean[flags.region(o)];
   });

@@ -6,7 +6,12 @@
 #include <cmath>
 #include <vector>
 
+#include "fluid/flags.hpp"
+#include "fluid/residual.hpp"
+#include "fluid/state.hpp"
 #include "fluid_test_util.hpp"
+#include "grid/generators.hpp"
+#include "grid/metrics.hpp"
 #include "grid/threads.hpp"
 
 namespace hibmpm {
@@ -45,6 +50,39 @@ TEST(Threads, CavityCyclesAndStepsAreBitwiseTheSameOnOneAndTwoThreads) {
   double moved = 0.0;  // the comparison means something only if the flow has developed
   for (std::size_t n = 0; n < one.size(); n += 4) moved = std::max(moved, std::fabs(one[n + 1]));
   EXPECT_GT(moved, 0.1);
+}
+
+// The per-region compatibility correction of two-sided bodies (region sums per plane, added in
+// plane order): the same volumes and corrected residual in every bit on 1 and 2 threads.
+std::vector<double> region_corrected_residual(int threads) {
+  const ScopedThreadCount count(threads);
+  const GridRecipe r = cartesian_grid({25, 23, 21}, Vec3(0, 0, 0), Vec3(1, 1, 1), {false, false, false});
+  const Grid g(PETSC_COMM_WORLD, r.layout, r.map);
+  const Metrics m(g);
+  NodeFlags flags(g);
+  for_each(g.owned(), [&](int i, int j, int k) {
+    if (flags(i, j, k) == NodeKind::boundary) return;
+    const Vec3 x = g.x(i, j, k);
+    if (x[0] < 0.4) flags.set(i, j, k, NodeKind::fluid, 1);
+    if (x[0] > 0.7) flags.set(i, j, k, NodeKind::fluid, 2);
+  });
+  flags.exchange();
+  std::vector<double> out = fluid_volumes(m, flags);
+  FlowState res(g, "res_");
+  for_each(g.owned(), [&](int i, int j, int k) { res.p(i, j, k) = 1.0 + std::sin(i + 2.0 * j + 3.0 * k); });
+  remove_mass_imbalance(m, flags, out, false, res);
+  for_each(g.owned(), [&](int i, int j, int k) { out.push_back(res.p(i, j, k)); });
+  return out;
+}
+
+TEST(Threads, RegionMassCorrectionIsBitwiseTheSameOnOneAndTwoThreads) {
+  ASSERT_GE(25LL * 23 * 21 / mpi_size(PETSC_COMM_WORLD), kMinThreadedNodes);
+  const std::vector<double> one = region_corrected_residual(1);
+  const std::vector<double> two = region_corrected_residual(2);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differ = 0;
+  for (std::size_t n = 0; n < one.size(); ++n) differ += one[n] != two[n];
+  EXPECT_EQ(differ, 0u) << "of " << one.size() << " values";
 }
 
 }  // namespace
