@@ -10,7 +10,9 @@
 #include <initializer_list>
 #include <vector>
 
+#include "fluid/flags.hpp"
 #include "fluid/verification.hpp"
+#include "grid/grid.hpp"
 
 namespace hibmpm::test {
 
@@ -19,6 +21,19 @@ using verification::gather_natural;
 using verification::make_flow_case;
 using verification::observed_order;
 using verification::set_initial;
+
+/// Three fluid regions across x on a unit-cube grid: 1 below x = 0.4, 2 above x = 0.7, 0 between
+/// (the per-region mass correction of two-sided bodies). Exchanges the flags.
+inline void mark_three_fluid_regions(NodeFlags& flags) {
+  const Grid& g = flags.grid();
+  for_each(g.owned(), [&](int i, int j, int k) {
+    if (flags(i, j, k) == NodeKind::boundary) return;
+    const double x = g.x(i, j, k)[0];
+    if (x < 0.4) flags.set(i, j, k, NodeKind::fluid, 1);
+    if (x > 0.7) flags.set(i, j, k, NodeKind::fluid, 2);
+  });
+  flags.exchange();
+}
 
 /// max over owned nodes (all ranks) of |q[comp] - exact(x)[comp]| for comp in comps (pressure included).
 template <class F>

@@ -71,13 +71,7 @@ TEST(Residual, MassImbalanceIsRemovedPerRegion) {
   const Grid g(PETSC_COMM_WORLD, r.layout, r.map);
   const Metrics m(g);
   NodeFlags flags(g);
-  for_each(g.owned(), [&](int i, int j, int k) {
-    if (flags(i, j, k) == NodeKind::boundary) return;
-    const Vec3 x = g.x(i, j, k);
-    if (x[0] < 0.4) flags.set(i, j, k, NodeKind::fluid, 1);
-    if (x[0] > 0.7) flags.set(i, j, k, NodeKind::fluid, 2);
-  });
-  flags.exchange();
+  test::mark_three_fluid_regions(flags);
   ASSERT_EQ(flags.region_count(), 3);
   const std::vector<double> volumes = fluid_volumes(m, flags);
   ASSERT_EQ(volumes.size(), 3u);

@@ -60,13 +60,7 @@ std::vector<double> region_corrected_residual(int threads) {
   const Grid g(PETSC_COMM_WORLD, r.layout, r.map);
   const Metrics m(g);
   NodeFlags flags(g);
-  for_each(g.owned(), [&](int i, int j, int k) {
-    if (flags(i, j, k) == NodeKind::boundary) return;
-    const Vec3 x = g.x(i, j, k);
-    if (x[0] < 0.4) flags.set(i, j, k, NodeKind::fluid, 1);
-    if (x[0] > 0.7) flags.set(i, j, k, NodeKind::fluid, 2);
-  });
-  flags.exchange();
+  test::mark_three_fluid_regions(flags);
   std::vector<double> out = fluid_volumes(m, flags);
   FlowState res(g, "res_");
   for_each(g.owned(), [&](int i, int j, int k) { res.p(i, j, k) = 1.0 + std::sin(i + 2.0 * j + 3.0 * k); });
