@@ -352,10 +352,13 @@ double masked_sum(const Grid& g, const double* __restrict mask, const double* __
   const Box& ob = g.owned();
   const int n = ob.extent(0);
   double s = sum_over_rows(ob, [&](int j, int k) {
+    // Row pointers, not mask[o + i]: with the mixed-width index GCC vectorized the row with gathers.
     const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+    const double* __restrict mr = mask + o;
+    const double* __restrict xr = x + o;
     double row = 0.0;
 #pragma omp simd reduction(+ : row)
-    for (int i = 0; i < n; ++i) row += mask[o + i] * x[o + i];
+    for (int i = 0; i < n; ++i) row += mr[i] * xr[i];
     return row;
   });
   MPI_Allreduce(MPI_IN_PLACE, &s, 1, MPI_DOUBLE, MPI_SUM, g.comm());
@@ -404,7 +407,10 @@ void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, const std::
     const int n = ob.extent(0);
     for_each_row(ob, [&](int j, int k) {
       const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-      for (int i = 0; i < n; ++i) rp[o + i] -= mask[o + i] * vol[o + i] * mean;
+      const double* __restrict mr = mask + o;
+      const double* __restrict vr = vol + o;
+      double* __restrict rr = rp + o;
+      for (int i = 0; i < n; ++i) rr[i] -= mr[i] * vr[i] * mean;
     });
     return;
   }
