@@ -1,5 +1,6 @@
 // One flow residual evaluation (halo exchange, boundary conditions, all
-// fluxes) on the lid-driven cube at 32^3 and 64^3, in nodes per second, and
+// fluxes) on the lid-driven cube at 32^3, 64^3, 101^3 (the ten Cate grid's
+// row length) and 128^3, in nodes per second, and
 // one FAS multigrid V-cycle at 33^3 and 65^3. Runs under mpirun as well.
 #include <benchmark/benchmark.h>
 
@@ -42,6 +43,8 @@ void multigrid_cycle(benchmark::State& state) {
 int main(int argc, char** argv) {
   const hibmpm::MpiBenchmark cases[] = {{"residual_evaluation", hibmpm::residual_evaluation, 32, 200},
                                         {"residual_evaluation", hibmpm::residual_evaluation, 64, 20},
+                                        {"residual_evaluation", hibmpm::residual_evaluation, 101, 5},
+                                        {"residual_evaluation", hibmpm::residual_evaluation, 128, 3},
                                         {"multigrid_cycle", hibmpm::multigrid_cycle, 33, 20},
                                         {"multigrid_cycle", hibmpm::multigrid_cycle, 65, 3}};
   return hibmpm::run_mpi_benchmarks(argc, argv, cases);

@@ -158,8 +158,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
 // directions fused into one pass that writes R once per node:
 //   R_p = sum_l F^l_{p+1/2} - F^l_{p-1/2}   (then masked and forced when fluid != nullptr).
 // The faces below the current row (y) and plane (z) are kept from the previous
-// row and plane. The rows go in blocks, each block through all the planes: the y-faces
-// below a block are evaluated twice, once for each block they bound.
+// row and plane.
 struct FluxWorkspace {
   std::vector<double> store;
   double* x[4];
@@ -182,79 +181,68 @@ struct FluxWorkspace {
   }
 };
 
-// Nodes of a block of rows that fused_flux_sums_of_slab walks through all its planes before it
-// moves on. A block of the whole plane (the first version) kept its z-faces and the four planes
-// of the stencil far beyond the L1 and L2 sizes; on the 64^3 cube (rows of 62) blocks of 12 to 32
-// rows were 15-20 % faster than the plane, 8 rows 6 %, 4 rows 1 % (docs/performance.md).
-constexpr int kRowBlockNodes = 1024;
-
 template <bool Rect>
 void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, int k_first, int k_end,
                              const double* fluid, const double* vol, const double force[3], const PhysicalTimeTerm* tt,
                              FlowState& r) {
   const int n0 = b.extent(0), n1 = b.extent(1);
-  const int block = std::clamp(kRowBlockNodes / std::max(n0, 1), 1, std::max(n1, 1));
   thread_local FluxWorkspace w;  // grows to the largest grid, then reused: no allocation per call
-  w.size(n0, block);
+  w.size(n0, n1);
   double* zlo[4] = {w.z[0][0], w.z[0][1], w.z[0][2], w.z[0][3]};
   double* zhi[4] = {w.z[1][0], w.z[1][1], w.z[1][2], w.z[1][3]};
   double* R[4] = {r.p.data(), r.u.data(), r.v.data(), r.w.data()};
-  for (int j0 = b.lo[1]; j0 < b.hi[1]; j0 += block) {
-    const int j1 = std::min(j0 + block, b.hi[1]);
-    for (int j = j0; j < j1; ++j) {
-      const std::ptrdiff_t zr = std::ptrdiff_t(j - j0) * n0;
-      double* row[4] = {zlo[0] + zr, zlo[1] + zr, zlo[2] + zr, zlo[3] + zr};
-      face_fluxes<2, Rect>(in, g.offset(b.lo[0], j, k_first - 1), n0, row, w.closure);
-    }
-    for (int k = k_first; k < k_end; ++k) {
-      double* ylo[4] = {w.y[0][0], w.y[0][1], w.y[0][2], w.y[0][3]};
-      double* yhi[4] = {w.y[1][0], w.y[1][1], w.y[1][2], w.y[1][3]};
-      face_fluxes<1, Rect>(in, g.offset(b.lo[0], j0 - 1, k), n0, ylo, w.closure);
-      for (int j = j0; j < j1; ++j) {
-        const std::ptrdiff_t o = g.offset(b.lo[0], j, k);
-        const std::ptrdiff_t zr = std::ptrdiff_t(j - j0) * n0;
-        double* zrow_hi[4] = {zhi[0] + zr, zhi[1] + zr, zhi[2] + zr, zhi[3] + zr};
-        face_fluxes<0, Rect>(in, o - 1, n0 + 1, w.x, w.closure);
-        face_fluxes<1, Rect>(in, o, n0, yhi, w.closure);
-        face_fluxes<2, Rect>(in, o, n0, zrow_hi, w.closure);
-        for (int c = 0; c < 4; ++c) {
-          const double* __restrict fx = w.x[c];
-          const double* __restrict fyl = ylo[c];
-          const double* __restrict fyh = yhi[c];
-          const double* __restrict fzl = zlo[c] + zr;
-          const double* __restrict fzh = zrow_hi[c];
-          double* __restrict rc = R[c] + o;
-          if (fluid == nullptr) {
+  for (int j = 0; j < n1; ++j) {
+    double* row[4] = {zlo[0] + j * n0, zlo[1] + j * n0, zlo[2] + j * n0, zlo[3] + j * n0};
+    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, k_first - 1), n0, row, w.closure);
+  }
+  for (int k = k_first; k < k_end; ++k) {
+    double* ylo[4] = {w.y[0][0], w.y[0][1], w.y[0][2], w.y[0][3]};
+    double* yhi[4] = {w.y[1][0], w.y[1][1], w.y[1][2], w.y[1][3]};
+    face_fluxes<1, Rect>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo, w.closure);
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      const std::ptrdiff_t o = g.offset(b.lo[0], j, k);
+      const std::ptrdiff_t zr = std::ptrdiff_t(j - b.lo[1]) * n0;
+      double* zrow_hi[4] = {zhi[0] + zr, zhi[1] + zr, zhi[2] + zr, zhi[3] + zr};
+      face_fluxes<0, Rect>(in, o - 1, n0 + 1, w.x, w.closure);
+      face_fluxes<1, Rect>(in, o, n0, yhi, w.closure);
+      face_fluxes<2, Rect>(in, o, n0, zrow_hi, w.closure);
+      for (int c = 0; c < 4; ++c) {
+        const double* __restrict fx = w.x[c];
+        const double* __restrict fyl = ylo[c];
+        const double* __restrict fyh = yhi[c];
+        const double* __restrict fzl = zlo[c] + zr;
+        const double* __restrict fzh = zrow_hi[c];
+        double* __restrict rc = R[c] + o;
+        if (fluid == nullptr) {
 #pragma omp simd
-            for (int i = 0; i < n0; ++i) rc[i] = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+          for (int i = 0; i < n0; ++i) rc[i] = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+        } else {
+          // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
+          const double* __restrict fl = fluid + o;
+          const double* __restrict v = vol + o;
+          const double fc = c == 0 ? 0.0 : force[c - 1];
+          if (c == 0 || tt == nullptr) {
+#pragma omp simd
+            for (int i = 0; i < n0; ++i) {
+              const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+              rc[i] = fl[i] != 0.0 ? sum - v[i] * fc : 0.0;
+            }
           } else {
-            // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
-            const double* __restrict fl = fluid + o;
-            const double* __restrict v = vol + o;
-            const double fc = c == 0 ? 0.0 : force[c - 1];
-            if (c == 0 || tt == nullptr) {
+            const double* __restrict x = (*tt->x)[c].data() + o;
+            const double* __restrict xn = (*tt->qn)[c].data() + o;
+            const double* __restrict xm = (*tt->qnm1)[c].data() + o;
+            const double a0 = tt->bdf.a0, a1 = tt->bdf.a1, a2 = tt->bdf.a2;
 #pragma omp simd
-              for (int i = 0; i < n0; ++i) {
-                const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-                rc[i] = fl[i] != 0.0 ? sum - v[i] * fc : 0.0;
-              }
-            } else {
-              const double* __restrict x = (*tt->x)[c].data() + o;
-              const double* __restrict xn = (*tt->qn)[c].data() + o;
-              const double* __restrict xm = (*tt->qnm1)[c].data() + o;
-              const double a0 = tt->bdf.a0, a1 = tt->bdf.a1, a2 = tt->bdf.a2;
-#pragma omp simd
-              for (int i = 0; i < n0; ++i) {
-                const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-                rc[i] = fl[i] != 0.0 ? (sum - v[i] * fc) + v[i] * (a0 * x[i] + a1 * xn[i] + a2 * xm[i]) : 0.0;
-              }
+            for (int i = 0; i < n0; ++i) {
+              const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+              rc[i] = fl[i] != 0.0 ? (sum - v[i] * fc) + v[i] * (a0 * x[i] + a1 * xn[i] + a2 * xm[i]) : 0.0;
             }
           }
         }
-        std::swap(ylo, yhi);
       }
-      std::swap(zlo, zhi);
+      std::swap(ylo, yhi);
     }
+    std::swap(zlo, zhi);
   }
 }
 
