@@ -407,7 +407,7 @@ void remove_mass_imbalance(const Metrics& m, const NodeFlags& flags, const std::
     const int n = ob.extent(0);
     for_each_row(ob, [&](int j, int k) {
       const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-      const double* __restrict mr = mask + o;
+      const double* __restrict mr = mask + o;  // row pointers, as in masked_sum
       const double* __restrict vr = vol + o;
       double* __restrict rr = rp + o;
       for (int i = 0; i < n; ++i) rr[i] -= mr[i] * vr[i] * mean;
