@@ -141,8 +141,8 @@ std::vector<KeySpec> build_keys() {
                            "Artificial compressibility beta (Chorin form dp/dtau + beta div v = 0), in reference "
                            "units.")));
   k.push_back(positive(key("solver.cfl", T::number, "-", "4.0",
-                           "Pseudo-time CFL number on the artificial-compressibility wave speed (about 2.5 without "
-                           "residual smoothing, up to 6 with it).")));
+                           "Pseudo-time CFL number on the artificial-compressibility wave speed (up to 2.8, the four "
+                           "stages' limit, without residual smoothing; up to 6 with it).")));
   k.push_back(positive(key("solver.vnn", T::number, "-", "0.5", "Von Neumann number of the viscous pseudo-time limit.")));
   k.push_back(between(key("solver.dissipation", T::number, "-", "0.03",
                           "Fourth-difference artificial dissipation epsilon_4 in the continuity equation (against "
@@ -152,7 +152,9 @@ std::vector<KeySpec> build_keys() {
                           "Fourth-difference dissipation epsilon_4 in the momentum equations."),
                       0.0, 0.25));
   k.push_back(key("solver.residual_smoothing", T::boolean, "-", "true",
-                  "Implicit residual smoothing (the unfactored operator, solved by Jacobi sweeps)."));
+                  "Implicit residual smoothing (the unfactored operator, solved by Jacobi sweeps). It pays in "
+                  "steady convection-dominated flow; in unsteady steps with a body it cost more than it saved "
+                  "(docs/performance.md)."));
   k.push_back(at_least(key("solver.multigrid_levels", T::integer, "-", "1",
                            "FAS multigrid levels in pseudo time, the finest grid included (1 = the paper's "
                            "single-grid iteration). Each coarser level halves every direction; fewer levels are "

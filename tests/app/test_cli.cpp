@@ -95,6 +95,11 @@ Result interrupt_when(const std::vector<std::string>& args, const std::function<
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(log)};
 }
 
+// The settling cases run unsmoothed at CFL 2.8, which needs about d/h 5 or more: on the
+// coarse test grids (d/h 2-3) their multigrid iteration diverges or stalls, and the smoothed
+// scheme converges (docs/performance.md, "Residual smoothing in the settling cases").
+const std::string kSmoothed = " --set solver.residual_smoothing=true --set solver.cfl=4.0";
+
 // A short periodic-channel run: small grid, few steps.
 const std::string kShortChannel =
     "--set grid.nodes=[4,4,17] --set time.max_steps=6 --set output.field_every=3 --set output.checkpoint_every=2 "
@@ -282,9 +287,9 @@ TEST(Cli, StopRequestAbandonsALongStepAndKeepsTheLastStepsCheckpoint) {
   for (const Variant& v :
        {Variant{"channel", shipped("channel.toml").string(), "--set grid.nodes=[4,4,17]", "100000000", 1},
         Variant{"sphere", shipped("tencate_E4.toml").string(),
-                "--set grid.nodes=[13,13,25] --set body[0].triangles=320", "40", 1},
+                "--set grid.nodes=[13,13,25] --set body[0].triangles=320" + kSmoothed, "40", 1},
         Variant{"sphere_2_ranks", shipped("tencate_E4.toml").string(),
-                "--set grid.nodes=[13,13,25] --set body[0].triangles=320", "40", 2}}) {
+                "--set grid.nodes=[13,13,25] --set body[0].triangles=320" + kSmoothed, "40", 2}}) {
     SCOPED_TRACE(v.name);
     const fs::path dir = scratch() / (std::string("abandon_") + v.name);
     fs::remove_all(dir);
@@ -486,7 +491,8 @@ const char* const kSurfaceArrays = R"({"points": 162, "cells": 320,
 // The shipped ten Cate sphere settling on a coarse grid, with outputs and checkpoints every 3 steps.
 const std::string kCoarseSettling =
     " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=3"
-    " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60";
+    " --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60" +
+    kSmoothed;
 
 const std::string kCoarseSphere =
     "--set grid.nodes=[33,25,25] --set grid.stretch_strength=[8.0,8.0,8.0] --set body[0].triangles=320";
@@ -663,7 +669,7 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
 TEST(Cli, ResumeFromAnEarlierCheckpointRecomputesTheLaterRowsOnce) {
   const fs::path out = scratch() / "resume_earlier";
   fs::remove_all(out);
-  const std::string opts = " --quiet --set grid.nodes=[13,13,25] --set body[0].triangles=320";
+  const std::string opts = " --quiet --set grid.nodes=[13,13,25] --set body[0].triangles=320" + kSmoothed;
   Result r =
       run("run " + shipped("tencate_E4.toml").string() + " --out " + out.string() + opts + " --set time.max_steps=3");
   ASSERT_EQ(r.code, 0) << r.output;
@@ -743,7 +749,8 @@ TEST(Cli, SoftSphereFallsThroughTheCouplingResumesBitIdenticallyAndAgreesOnTwoRa
   const std::string opts =
       " --set grid.nodes=[17,17,33] --set body[0].triangles=320 --set body[0].mpm.cell_size=0.005"
       " --set output.field_every=3 --set output.checkpoint_every=3 --set solver.max_pseudo_iterations=60"
-      " --set output.pseudo_history=true --set output.coupling_history=true";
+      " --set output.pseudo_history=true --set output.coupling_history=true" +
+      kSmoothed;
   Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto vz = csv_column(full / "series.csv", "sphere.vz"),
