@@ -599,6 +599,26 @@ TEST(Cli, CapsuleStretchesInShearAndResumesBitIdentically) {
     EXPECT_EQ(csv_column(part / "series.csv", col), csv_column(full / "series.csv", col)) << col;
 }
 
+// The settling cases run unsmoothed (kSmoothed), which fails on grids much coarser than the
+// demo's: the demo's own overrides (scripts/demo.sh) must converge every step with the shipped keys.
+TEST(Cli, ShippedSettlingKeysConvergeOnTheDemoGrid) {
+  const fs::path out = scratch() / "settling_demo_grid";
+  fs::remove_all(out);
+  const Result r = run("run " + shipped("tencate_E4.toml").string() + " --quiet --out " + out.string() +
+                       " --set grid.nodes=[25,25,69] --set body[0].triangles=1000 --set time.dt=0.02"
+                       " --set solver.beta=50 --set output.field_every=0 --set time.max_steps=4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto vz = csv_column(out / "series.csv", "sphere.vz");
+  const auto it = csv_column(out / "series.csv", "coupling_iterations");
+  ASSERT_EQ(vz.size(), 4u);
+  for (std::size_t n = 0; n < vz.size(); ++n) {
+    EXPECT_LT(vz[n], n == 0 ? 0.0 : vz[n - 1]) << n;
+    EXPECT_LT(it[n], 20.0) << n;  // a stalled fluid solve keeps the coupling to coupling.max_iterations
+  }
+  const std::string summary = slurp(out / "summary.json");
+  EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
+}
+
 // A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
 // its net weight, with every strongly coupled step converged, and a resumed run continues bit
 // for bit (fluid, body state and force history); on two ranks it follows the same trajectory.
