@@ -75,6 +75,7 @@ FluidParams solver_params(const CaseConfig& c, const Scaling& s) {
   p.cfl = c.solver.cfl;
   p.vnn = c.solver.vnn;
   p.residual_smoothing = c.solver.residual_smoothing;
+  p.smoothing_fallback_cfl = c.solver.smoothing_fallback_cfl;
   p.multigrid_levels = c.solver.multigrid_levels;
   p.multigrid_cycle = c.solver.multigrid_cycle == "w" ? 2 : 1;
   p.multigrid_freeze_gaps = c.solver.multigrid_freeze_gaps;
@@ -361,6 +362,7 @@ class Run {
         return "interrupted";
       }
       bodies_->sample(*solver_);
+      announce_smoothing_fallback(progress);
       total_pseudo_ += last.pseudo_iterations;
       if (coupling_history_) append_coupling_history();
       after_step(last);
@@ -397,6 +399,18 @@ class Run {
       if (stop_requested(comm_)) return "interrupted";
     }
     return "not converged within solver.max_pseudo_iterations";
+  }
+
+  void announce_smoothing_fallback(Progress& progress) {
+    const auto& f = solver_->smoothing_fallback();
+    if (!f || fallback_announced_) return;
+    fallback_announced_ = true;
+    if (root_)
+      progress.note(fmt::format(
+          "step {} (t = {:.6g} s) was redone with residual smoothing at CFL {} "
+          "(solver.smoothing_fallback_cfl), kept from there on; after {} pseudo iterations "
+          "the unsmoothed iteration had failed: {}",
+          f->step, f->start_time * scale_.time(), cfg_.solver.smoothing_fallback_cfl, f->failed_iterations, f->reason));
   }
 
   void after_step(const StepReport& r) {
@@ -457,7 +471,9 @@ class Run {
       c.time = solver_->time();
       c.step = solver_->step_count();
       const FluidHistory h = solver_->history();
-      c.add("history", {h.dt_prev, h.have_nm1 ? 1.0 : 0.0, double(total_pseudo_), double(pseudo_step_)});
+      const auto& f = h.smoothing_fallback;
+      c.add("history", {h.dt_prev, h.have_nm1 ? 1.0 : 0.0, double(total_pseudo_), double(pseudo_step_),
+                        f ? double(f->step) : 0.0, f ? f->start_time : 0.0, f ? double(f->failed_iterations) : 0.0});
       const char* names[4] = {"p", "u", "v", "w"};
       for (int comp = 0; comp < 4; ++comp) {
         c.add(fmt::format("q.{}", names[comp]), solver_->state()[comp].gather());
@@ -491,7 +507,11 @@ class Run {
         (*state)[comp].scatter(a);
       }
     }
-    solver_->restore(q, qn, qnm1, {h[0], h[1] != 0.0}, c.time, int(c.step));
+    std::optional<SmoothingFallback> fallback;  // checkpoints before the fallback existed hold 4 values
+    if (h.size() >= 7 && h[4] > 0.0)
+      fallback = SmoothingFallback{int(h[4]), h[5], int(h[6]), "taken before the restart from the checkpoint"};
+    fallback_announced_ = fallback.has_value();
+    solver_->restore(q, qn, qnm1, {h[0], h[1] != 0.0, fallback}, c.time, int(c.step));
     total_pseudo_ = (long long)h[2];
     pseudo_step_ = (long long)h[3];
     const auto& times = c.array("output_times", file);
@@ -538,6 +558,17 @@ class Run {
       m["divergence"] = last.divergence;
       m["converged"] = last.converged;
       s["final"] = m;
+      if (const auto& f = solver_->smoothing_fallback()) {
+        Json fb = Json::object();
+        fb["step"] = f->step;
+        fb["start_time_s"] = f->start_time * scale_.time();
+        fb["failed_pseudo_iterations"] = f->failed_iterations;
+        fb["cfl"] = cfg_.solver.smoothing_fallback_cfl;
+        fb["reason"] = f->reason;
+        s["smoothing_fallback"] = fb;
+      } else {
+        s["smoothing_fallback"] = Json();
+      }
       if (bodies_->count() > 0) s["immersed_boundary"] = bodies_->summary();
       write_file_atomic(out_ / "summary.json", s.dump() + "\n");
     });
@@ -556,6 +587,7 @@ class Run {
   std::unique_ptr<CsvSeries> series_, history_, coupling_history_;
   long long history_step_ = -1;   // step (steady: pseudo iteration) of the last pseudo-history row
   int history_solve_ = 0;         // its fluid solve within the step
+  bool fallback_announced_ = false;
   double history_reference_ = 0;  // a steady run's first residual (residual_rel divides by it)
   std::unique_ptr<StructuredWriter> writer_;
   std::unique_ptr<TimeSeries> pvd_, surface_pvd_;

@@ -50,6 +50,12 @@ void FluidSolver::restore(const FlowState& q, const FlowState& qn, const FlowSta
   fine_.qnm1.exchange();
   dt_prev_ = h.dt_prev;
   have_nm1_ = h.have_nm1 && h.dt_prev > 0.0;
+  // A coupling sub-iteration restores the history of its step's start: a fallback taken since stays.
+  if (h.smoothing_fallback) {
+    fallback_ = h.smoothing_fallback;
+    params_.residual_smoothing = true;
+    params_.cfl = params_.smoothing_fallback_cfl;
+  }
   time_ = time;
   steps_ = step;
 }
@@ -111,12 +117,12 @@ FluidSolver::Norms FluidSolver::residual_norms(const FlowState& r) const {
   return {glob.v, gdiv, {int(node[0]), int(node[1]), int(node[2])}, Vec3(node[3], node[4], node[5])};
 }
 
-void FluidSolver::check_finite(const Norms& n, double first, int iteration) const {
+std::string FluidSolver::divergence_message(const Norms& n, double first, int iteration) const {
   const bool bad = !std::isfinite(n.residual) || !std::isfinite(n.divergence);
   const bool blowup = n.residual > params_.blowup_factor * std::max(first, params_.tol_residual_abs);
-  if (!bad && !blowup) return;
+  if (!bad && !blowup) return {};
   const Vec3& x = n.where_x;
-  throw NumericalError(fmt::format(
+  return fmt::format(
       "fluid solver: {} at physical step {} (t = {:.6g}), pseudo iteration {}: momentum residual {:.3e} "
       "(first {:.3e}), divergence {:.3e}, worst node ({}, {}, {}) at x = ({:.4g}, {:.4g}, {:.4g}). Advice: lower cfl "
       "(now {}) or vnn (now {}), "
@@ -124,7 +130,7 @@ void FluidSolver::check_finite(const Norms& n, double first, int iteration) cons
       "boundary conditions.",
       bad ? "non-finite residual (NaN/Inf)" : "residual blow-up", steps_ + 1, time_, iteration, n.residual, first,
       n.divergence, n.where[0], n.where[1], n.where[2], x[0], x[1], x[2], params_.cfl, params_.vnn,
-      params_.eps4_continuity, params_.eps4_momentum));
+      params_.eps4_continuity, params_.eps4_momentum);
 }
 
 StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
@@ -140,7 +146,12 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
     rep.divergence = n.divergence;
     rep.update = update;
     rep.pseudo_iterations = m;
-    check_finite(n, rep.residual0, m);
+    if (const std::string bad = divergence_message(n, rep.residual0, m); !bad.empty()) {
+      if (!fallback_armed(pb)) throw NumericalError(bad);
+      divergence_ = bad;
+      rep.diverged = true;
+      return true;
+    }
     const double reference = reference_residual > 0.0 ? reference_residual : rep.residual0;
     const bool res_ok =
         pb.steady ? (n.residual <= relative_drop * rep.residual0 || n.residual < params_.tol_residual_abs)
@@ -163,6 +174,30 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
   }
 }
 
+// Unsmoothed pseudo iterations at the four stages' CFL limit cost less per dual-time step than
+// smoothed ones where they converge, but the multigrid iteration fails on grids too coarse for a
+// body (below about d/h 5, docs/performance.md); smoothing at a higher CFL converges there.
+StepReport FluidSolver::iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual) {
+  if (!step_start_) step_start_ = std::make_unique<FlowState>(*grid_, "step_start_");
+  step_start_->copy_from(fine_.q);
+  const StepReport first = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
+  if (first.converged) return first;
+  fallback_ = SmoothingFallback{
+      steps_ + 1, time_, first.pseudo_iterations,
+      first.diverged ? divergence_
+                     : fmt::format("no convergence in {} pseudo iterations (momentum residual {:.3e} of {:.3e} "
+                                   "first, divergence {:.3e})",
+                                   first.pseudo_iterations, first.residual, first.residual0, first.divergence)};
+  params_.residual_smoothing = true;
+  params_.cfl = params_.smoothing_fallback_cfl;
+  fine_.q.copy_from(*step_start_);
+  step_start_.reset();
+  fine_.apply_boundaries(bcs_, pb);
+  StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
+  rep.pseudo_iterations += first.pseudo_iterations;
+  return rep;
+}
+
 StepReport FluidSolver::step(double dt, double reference_residual) {
   if (!(dt > 0.0)) throw InputError("FluidSolver::step: dt must be positive");
   const PseudoProblem pb{bdf_coefficients(dt, have_nm1_ ? dt_prev_ : 0.0), false, have_nm1_};
@@ -181,7 +216,9 @@ StepReport FluidSolver::step(double dt, double reference_residual) {
     }
   }
   fine_.apply_boundaries(bcs_, pb);
-  const StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
+  const StepReport rep = fallback_armed(pb)
+                             ? iterate_with_smoothing_fallback(pb, reference_residual)
+                             : pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
   fine_.qnm1.copy_from(fine_.qn);
   fine_.qn.copy_from(fine_.q);
   have_nm1_ = true;

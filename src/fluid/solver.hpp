@@ -6,6 +6,8 @@
 // per-step convergence test of §1.7.
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "fluid/level.hpp"
 #include "fluid/multigrid.hpp"
@@ -22,6 +24,7 @@ struct StepReport {
   double divergence = 0.0;    // ||div v||_inf = ||R_p / (beta V)||_inf
   double update = 0.0;        // ||v^{m+1} - v^m||_inf of the last iteration (velocity)
   bool converged = false;
+  bool diverged = false;  // stopped at a NaN/Inf or blow-up (only when the smoothing fallback may retry)
 };
 
 /// The convergence test of one pseudo iterate (NUMERICS §1.7), as the observer of
@@ -37,10 +40,20 @@ struct PseudoIterationRecord {
   bool converged = false;  // every test of §1.7 met at this iterate
 };
 
+/// The step at which the unsmoothed pseudo iteration failed and residual smoothing was switched
+/// on (FluidParams::smoothing_fallback_cfl).
+struct SmoothingFallback {
+  int step = 0;               // physical step number (1-based) that was redone
+  double start_time = 0.0;    // its start, non-dimensional
+  int failed_iterations = 0;  // pseudo iterations of the failed attempt
+  std::string reason;
+};
+
 /// What a restart needs besides the three state levels.
 struct FluidHistory {
   double dt_prev = 0.0;   // size of the last physical step (BDF2 variable-step ratio)
   bool have_nm1 = false;  // level n-1 valid (false: the next step is BDF1)
+  std::optional<SmoothingFallback> smoothing_fallback;  // taken: the smoothing is on from then
 };
 
 class FluidSolver {
@@ -84,7 +97,12 @@ class FluidSolver {
   /// close to convergence, and a drop relative to its own start would over-solve it.
   /// Throws NumericalError on NaN/Inf or residual blow-up, and StepInterrupted (state back at
   /// level n, nothing else changed) when the interrupt check says so.
+  /// With residual smoothing off and params().smoothing_fallback_cfl > 0, the first step that
+  /// blows up or ends unconverged is redone from its initial iterate with smoothing at that CFL,
+  /// which stays on; the report counts the pseudo iterations of both attempts.
   StepReport step(double dt, double reference_residual = 0.0);
+  /// Set once the smoothing fallback has been taken.
+  const std::optional<SmoothingFallback>& smoothing_fallback() const { return fallback_; }
 
   /// Asked (collectively) before every pseudo iteration of a physical step, so that a stop
   /// request does not wait for a step that may take minutes. Empty: never.
@@ -109,7 +127,7 @@ class FluidSolver {
   std::array<double, 4> face_flux(int l, std::ptrdiff_t o) const { return fine_.face_flux(params_, l, o); }
 
   /// Restart support: the history flags, and restoring all three levels.
-  FluidHistory history() const { return {dt_prev_, have_nm1_}; }
+  FluidHistory history() const { return {dt_prev_, have_nm1_, fallback_}; }
   void restore(const FlowState& q, const FlowState& qn, const FlowState& qnm1, const FluidHistory& h, double time,
                int step);
 
@@ -126,7 +144,12 @@ class FluidSolver {
   StepReport pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
                             double reference_residual = 0.0);
   Norms residual_norms(const FlowState& r) const;
-  void check_finite(const Norms& n, double first, int iteration) const;
+  /// Empty if the iterate is finite and has not blown up, else what went wrong.
+  std::string divergence_message(const Norms& n, double first, int iteration) const;
+  StepReport iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual);
+  bool fallback_armed(const PseudoProblem& pb) const {
+    return !pb.steady && !params_.residual_smoothing && params_.smoothing_fallback_cfl > 0.0;
+  }
 
   const Grid* grid_;
   const Metrics* metrics_;
@@ -136,6 +159,9 @@ class FluidSolver {
   std::unique_ptr<Multigrid> mg_;  // null: single grid
   std::function<bool()> interrupt_;
   IterationObserver observer_;
+  std::unique_ptr<FlowState> step_start_;  // initial iterate of the step, kept while the fallback is armed
+  std::optional<SmoothingFallback> fallback_;
+  std::string divergence_;  // what the last diverged attempt stopped at
   double time_ = 0.0, dt_prev_ = 0.0;
   int steps_ = 0;
   bool have_nm1_ = false;

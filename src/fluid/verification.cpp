@@ -230,7 +230,7 @@ TaylorGreenRun taylor_green_run(MPI_Comm comm, const TaylorGreenSetup& s) {
     FlowState qm(*c.grid, "m_");
     const double dt = s.dt;
     fill_state(*c.grid, [re, dt](const Vec3& x) { return taylor_green_exact(x, -dt, re); }, qm);
-    c.solver->restore(c.solver->state(), c.solver->state(), qm, {s.dt, true}, 0.0, 0);
+    c.solver->restore(c.solver->state(), c.solver->state(), qm, {s.dt, true, std::nullopt}, 0.0, 0);
   }
   TaylorGreenRun out;
   for (int step = 0; step < s.steps; ++step) {

@@ -420,6 +420,7 @@ CaseConfig build_case_config(const CaseFile& f) {
   s.dissipation = f.number("solver.dissipation");
   s.momentum_dissipation = f.number("solver.momentum_dissipation");
   s.residual_smoothing = f.boolean("solver.residual_smoothing");
+  s.smoothing_fallback_cfl = f.number("solver.smoothing_fallback_cfl");
   s.multigrid_levels = int(f.integer("solver.multigrid_levels"));
   s.multigrid_cycle = f.string("solver.multigrid_cycle");
   s.multigrid_freeze_gaps = f.boolean("solver.multigrid_freeze_gaps");

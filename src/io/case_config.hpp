@@ -59,6 +59,7 @@ struct SolverConfig {
   std::string pseudo_scheme, time_scheme;
   double beta = 0.0, cfl = 0.0, vnn = 0.0, dissipation = 0.0, momentum_dissipation = 0.0;
   bool residual_smoothing = false;
+  double smoothing_fallback_cfl = 0.0;
   int multigrid_levels = 1;
   std::string multigrid_cycle;
   bool multigrid_freeze_gaps = false;

@@ -155,6 +155,12 @@ std::vector<KeySpec> build_keys() {
                   "Implicit residual smoothing (the unfactored operator, solved by Jacobi sweeps). It pays in "
                   "steady convection-dominated flow; in unsteady steps with a body it cost more than it saved "
                   "(docs/performance.md)."));
+  k.push_back(at_least(key("solver.smoothing_fallback_cfl", T::number, "-", "4.0",
+                           "With residual_smoothing = false in an unsteady run: the first physical step whose "
+                           "pseudo iteration blows up or ends unconverged is redone from its start with residual "
+                           "smoothing at this CFL, which stays on for the rest of the run (reported on stderr and "
+                           "in summary.json); 0 = no fallback, the run stops (exit 3) or goes on unconverged."),
+                       0.0));
   k.push_back(at_least(key("solver.multigrid_levels", T::integer, "-", "1",
                            "FAS multigrid levels in pseudo time, the finest grid included (1 = the paper's "
                            "single-grid iteration). Each coarser level halves every direction; fewer levels are "

@@ -58,6 +58,10 @@ void Progress::update(long long step, double time, double fraction, const std::s
   last_ = now;
 }
 
+void Progress::note(const std::string& text) {
+  std::fprintf(stderr, "%shibmpm: note: %s\n", enabled_ && tty_ ? "\n" : "", text.c_str());
+}
+
 void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }

@@ -14,6 +14,9 @@ class Progress {
   /// `fraction` in [0,1]; `detail` is appended (residual, iterations).
   void update(long long step, double time, double fraction, const std::string& detail);
   void finish();
+  /// A line on stderr of the rank that calls it ("hibmpm: note: ..."), below the bar if one is
+  /// drawn; printed with --quiet too.
+  void note(const std::string& text);
 
  private:
   bool enabled_, tty_;

@@ -619,6 +619,38 @@ TEST(Cli, ShippedSettlingKeysConvergeOnTheDemoGrid) {
   EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
 }
 
+// On the coarse grid the shipped unsmoothed keys fail (above); the solver redoes that step
+// smoothed (solver.smoothing_fallback_cfl) and the run goes on, saying so, and a run resumed
+// after the fallback carries it on bit for bit. With the fallback off the same run stops with
+// exit 3.
+TEST(Cli, UnsmoothedSettlingOnACoarseGridFallsBackToSmoothing) {
+  const fs::path full = scratch() / "settling_fallback", part = scratch() / "settling_fallback_part";
+  fs::remove_all(full);
+  fs::remove_all(part);
+  const std::string c = shipped("tencate_E4.toml").string();
+  const std::string opts = " --set grid.nodes=[13,13,25] --set body[0].triangles=320 --set output.field_every=0";
+  const Result r = run("run " + c + " --quiet --out " + full.string() + opts + " --set time.max_steps=6");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("was redone with residual smoothing at CFL 4"), std::string::npos) << r.output;
+  const auto vz = csv_column(full / "series.csv", "sphere.vz");
+  ASSERT_EQ(vz.size(), 6u);
+  for (std::size_t n = 0; n < vz.size(); ++n) EXPECT_LT(vz[n], n == 0 ? 0.0 : vz[n - 1]) << n;
+  const std::string summary = slurp(full / "summary.json");
+  EXPECT_NE(summary.find("\"smoothing_fallback\": {"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
+  // Step 1 stalls unsmoothed (200 pseudo iterations, the residual rising); the resumed half
+  // starts at step 3.
+  EXPECT_NE(summary.find("\"step\": 1,"), std::string::npos) << summary;
+  expect_resume_matches(c + opts, full, part);
+  EXPECT_NE(slurp(part / "summary.json").find("taken before the restart"), std::string::npos);
+
+  const fs::path off = scratch() / "settling_no_fallback";
+  fs::remove_all(off);
+  const Result stopped = run("run " + c + " --quiet --out " + off.string() + opts +
+                             " --set time.max_steps=3 --set solver.smoothing_fallback_cfl=0");
+  EXPECT_EQ(stopped.code, 3) << stopped.output;
+}
+
 // A rigid sphere released in the ten Cate tank (coarse): it falls, slower than the free fall of
 // its net weight, with every strongly coupled step converged, and a resumed run continues bit
 // for bit (fluid, body state and force history); on two ranks it follows the same trajectory.

@@ -7,3 +7,4 @@ hibmpm_add_test(fluid_multigrid SOURCES test_multigrid.cpp RANKS 1 2 LABELS flui
 hibmpm_add_test(fluid_multigrid_cavity SOURCES test_multigrid_cavity.cpp RANKS 1 2 LABELS fluid slow)
 hibmpm_add_test(fluid_wall_closures SOURCES test_wall_closures.cpp RANKS 1 2 LABELS fluid slow)
 hibmpm_add_test(fluid_threads SOURCES test_threads.cpp RANKS 1 2 LABELS fluid)
+hibmpm_add_test(fluid_smoothing_fallback SOURCES test_smoothing_fallback.cpp RANKS 1 2 LABELS fluid)
