@@ -23,7 +23,7 @@ struct FluidParams {
   double vnn = 0.5;                        // viscous (von Neumann) number of the local pseudo step
   bool point_implicit = true;              // §1.6.3; if false the pseudo step is clipped to dt
   bool residual_smoothing = false;         // IRS §1.6.5
-  double smoothing_fallback_cfl = 0.0;     // > 0, smoothing off: a dual-time step that diverges or stalls is redone
+  double smoothing_fallback_cfl = 0.0;     // > 0, smoothing off: a dual-time step that diverges is redone
                                            // smoothed at this CFL, kept for the rest of the run (FluidSolver::step)
   double cfl_star = 2.8;                   // unsmoothed CFL limit in epsilon = max(0, ((CFL/CFL*)^2 - 1)/4)
   int irs_sweeps = 2;                      // Jacobi sweeps of the smoothing operator

@@ -141,7 +141,8 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
   // NUMERICS §1.7 convergence test on the iterate Q^m, at its first stage
   const FluidLevel::StageOneCheck converged = [&](const FlowState& r) {
     const Norms n = residual_norms(r);
-    if (m == 0) rep.residual0 = n.residual;
+    if (m == 0) rep.residual0 = rep.residual_min = n.residual;
+    rep.residual_min = std::min(rep.residual_min, n.residual);
     rep.residual = n.residual;
     rep.divergence = n.divergence;
     rep.update = update;
@@ -181,13 +182,19 @@ StepReport FluidSolver::iterate_with_smoothing_fallback(const PseudoProblem& pb,
   if (!step_start_) step_start_ = std::make_unique<FlowState>(*grid_, "step_start_");
   step_start_->copy_from(fine_.q);
   const StepReport first = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
-  if (first.converged) return first;
+  // A solve stopped by the cap while its residual still falls is left as it is (smoothing need
+  // not help, and would stay on for the whole run); one whose residual has grown well above its
+  // smallest is diverging, below the blow-up threshold.
+  constexpr double kDivergingGrowth = 10.0;
+  const bool diverging = !first.converged && first.residual > kDivergingGrowth * first.residual_min;
+  if (!first.diverged && !diverging) return first;
   fallback_ = SmoothingFallback{
       steps_ + 1, time_, first.pseudo_iterations,
       first.diverged ? divergence_
-                     : fmt::format("no convergence in {} pseudo iterations (momentum residual {:.3e} of {:.3e} "
-                                   "first, divergence {:.3e})",
-                                   first.pseudo_iterations, first.residual, first.residual0, first.divergence)};
+                     : fmt::format("the momentum residual grew to {:.3e}, {:.0f} times its smallest, in {} pseudo "
+                                   "iterations (first {:.3e}, divergence {:.3e})",
+                                   first.residual, first.residual / first.residual_min, first.pseudo_iterations,
+                                   first.residual0, first.divergence)};
   params_.residual_smoothing = true;
   params_.cfl = params_.smoothing_fallback_cfl;
   fine_.q.copy_from(*step_start_);

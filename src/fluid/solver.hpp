@@ -21,6 +21,7 @@ struct StepReport {
   int pseudo_iterations = 0;  // completed pseudo iterations
   double residual = 0.0;      // ||R*_v / V||_inf at the last iterate (momentum)
   double residual0 = 0.0;     // the same at the first iterate
+  double residual_min = 0.0;  // the smallest over the iterates
   double divergence = 0.0;    // ||div v||_inf = ||R_p / (beta V)||_inf
   double update = 0.0;        // ||v^{m+1} - v^m||_inf of the last iteration (velocity)
   bool converged = false;
@@ -98,8 +99,9 @@ class FluidSolver {
   /// Throws NumericalError on NaN/Inf or residual blow-up, and StepInterrupted (state back at
   /// level n, nothing else changed) when the interrupt check says so.
   /// With residual smoothing off and params().smoothing_fallback_cfl > 0, the first step that
-  /// blows up or ends unconverged is redone from its initial iterate with smoothing at that CFL,
-  /// which stays on; the report counts the pseudo iterations of both attempts.
+  /// blows up, or ends unconverged with its residual grown to 10 times its smallest,
+  /// is redone from its initial iterate with smoothing at that CFL, which stays on; the report
+  /// counts the pseudo iterations of both attempts.
   StepReport step(double dt, double reference_residual = 0.0);
   /// Set once the smoothing fallback has been taken.
   const std::optional<SmoothingFallback>& smoothing_fallback() const { return fallback_; }

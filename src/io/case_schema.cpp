@@ -157,9 +157,11 @@ std::vector<KeySpec> build_keys() {
                   "(docs/performance.md)."));
   k.push_back(at_least(key("solver.smoothing_fallback_cfl", T::number, "-", "4.0",
                            "With residual_smoothing = false in an unsteady run: the first physical step whose "
-                           "pseudo iteration blows up or ends unconverged is redone from its start with residual "
-                           "smoothing at this CFL, which stays on for the rest of the run (reported on stderr and "
-                           "in summary.json); 0 = no fallback, the run stops (exit 3) or goes on unconverged."),
+                           "pseudo iteration blows up, or ends unconverged with its residual grown to 10 times its "
+                           "smallest, is redone from its start with residual smoothing at this CFL, which stays on for "
+                           "the rest of the run (reported on stderr and "
+                           "in summary.json); 0 = no fallback, the run stops (exit 3) or goes on unconverged. A step "
+                           "that stops at max_pseudo_iterations while its residual falls is not redone."),
                        0.0));
   k.push_back(at_least(key("solver.multigrid_levels", T::integer, "-", "1",
                            "FAS multigrid levels in pseudo time, the finest grid included (1 = the paper's "

@@ -61,21 +61,37 @@ TEST(SmoothingFallback, RedoesTheFailedStepSmoothedAndMatchesASmoothedRun) {
   EXPECT_LT(d.max, 1e-12);
 }
 
-TEST(SmoothingFallback, AStalledStepFallsBackOnceAndReportsWhy) {
+// Stopped by the iteration cap while diverging, not yet a blow-up: at CFL 6 the residual falls
+// for 19 iterations, to 1e-4 of its first, and then grows by about 19 % an iteration (29 times
+// its smallest at the 40th). Redone, once.
+TEST(SmoothingFallback, AStepStillDivergingAtTheCapFallsBackOnce) {
+  FluidParams p = cavity_params(false, 6.0, 4.0);
+  p.max_pseudo_iterations = 40;
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, p);
+  const StepReport r = c.solver->step(0.1);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.pseudo_iterations, 80);
+  const auto& f = c.solver->smoothing_fallback();
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->failed_iterations, 40);
+  EXPECT_NE(f->reason.find("times its smallest"), std::string::npos) << f->reason;
+  EXPECT_EQ(c.solver->params().cfl, 4.0);
+  // Taken once: the next unconverged step is not redone.
+  EXPECT_EQ(c.solver->step(0.1).pseudo_iterations, 40);
+  EXPECT_EQ(c.solver->smoothing_fallback()->step, 1);
+}
+
+// Stopped by the cap with a falling residual: left unconverged, unsmoothed.
+TEST(SmoothingFallback, AStepConvergingSlowlyIsNotRedone) {
   FluidParams p = cavity_params(false, 2.0, 4.0);
   p.max_pseudo_iterations = 3;
   auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, p);
   const StepReport r = c.solver->step(0.1);
   EXPECT_FALSE(r.converged);
-  EXPECT_EQ(r.pseudo_iterations, 6);
-  const auto& f = c.solver->smoothing_fallback();
-  ASSERT_TRUE(f.has_value());
-  EXPECT_EQ(f->failed_iterations, 3);
-  EXPECT_NE(f->reason.find("no convergence in 3 pseudo iterations"), std::string::npos) << f->reason;
-  EXPECT_EQ(c.solver->params().cfl, 4.0);
-  // Taken once: the next unconverged step is not redone.
-  EXPECT_EQ(c.solver->step(0.1).pseudo_iterations, 3);
-  EXPECT_EQ(c.solver->smoothing_fallback()->step, 1);
+  EXPECT_LT(r.residual, r.residual0);
+  EXPECT_EQ(r.pseudo_iterations, 3);
+  EXPECT_FALSE(c.solver->smoothing_fallback().has_value());
+  EXPECT_FALSE(c.solver->params().residual_smoothing);
 }
 
 }  // namespace
