@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
@@ -51,11 +52,7 @@ void FluidSolver::restore(const FlowState& q, const FlowState& qn, const FlowSta
   dt_prev_ = h.dt_prev;
   have_nm1_ = h.have_nm1 && h.dt_prev > 0.0;
   // A coupling sub-iteration restores the history of its step's start: a fallback taken since stays.
-  if (h.smoothing_fallback) {
-    fallback_ = h.smoothing_fallback;
-    params_.residual_smoothing = true;
-    params_.cfl = params_.smoothing_fallback_cfl;
-  }
+  if (h.smoothing_fallback) take_smoothing_fallback(*h.smoothing_fallback);
   time_ = time;
   steps_ = step;
 }
@@ -175,6 +172,12 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
   }
 }
 
+void FluidSolver::take_smoothing_fallback(SmoothingFallback f) {
+  fallback_ = std::move(f);
+  params_.residual_smoothing = true;
+  params_.cfl = params_.smoothing_fallback_cfl;
+}
+
 // Unsmoothed pseudo iterations at the four stages' CFL limit cost less per dual-time step than
 // smoothed ones where they converge, but the multigrid iteration fails on grids too coarse for a
 // body (below about d/h 5, docs/performance.md); smoothing at a higher CFL converges there.
@@ -188,15 +191,13 @@ StepReport FluidSolver::iterate_with_smoothing_fallback(const PseudoProblem& pb,
   constexpr double kDivergingGrowth = 10.0;
   const bool diverging = !first.converged && first.residual > kDivergingGrowth * first.residual_min;
   if (!first.diverged && !diverging) return first;
-  fallback_ = SmoothingFallback{
-      steps_ + 1, time_, first.pseudo_iterations,
-      first.diverged ? divergence_
-                     : fmt::format("the momentum residual grew to {:.3e}, {:.0f} times its smallest, in {} pseudo "
-                                   "iterations (first {:.3e}, divergence {:.3e})",
-                                   first.residual, first.residual / first.residual_min, first.pseudo_iterations,
-                                   first.residual0, first.divergence)};
-  params_.residual_smoothing = true;
-  params_.cfl = params_.smoothing_fallback_cfl;
+  take_smoothing_fallback(
+      {steps_ + 1, time_, first.pseudo_iterations,
+       first.diverged ? divergence_
+                      : fmt::format("the momentum residual grew to {:.3e}, {:.0f} times its smallest, in {} pseudo "
+                                    "iterations (first {:.3e}, divergence {:.3e})",
+                                    first.residual, first.residual / first.residual_min, first.pseudo_iterations,
+                                    first.residual0, first.divergence)});
   fine_.q.copy_from(*step_start_);
   step_start_.reset();
   fine_.apply_boundaries(bcs_, pb);

@@ -149,6 +149,8 @@ class FluidSolver {
   /// Empty if the iterate is finite and has not blown up, else what went wrong.
   std::string divergence_message(const Norms& n, double first, int iteration) const;
   StepReport iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual);
+  /// Records the fallback and switches the smoothing on at its CFL (a fresh one or a restored one).
+  void take_smoothing_fallback(SmoothingFallback f);
   bool fallback_armed(const PseudoProblem& pb) const {
     return !pb.steady && !params_.residual_smoothing && params_.smoothing_fallback_cfl > 0.0;
   }

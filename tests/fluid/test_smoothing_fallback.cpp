@@ -14,13 +14,13 @@ namespace {
 
 namespace vf = verification;
 
-FluidParams cavity_params(bool smoothing, double cfl, double fallback_cfl) {
+FluidParams cavity_params(bool smoothing, double cfl, double fallback_cfl, int max_iterations = 400) {
   FluidParams p = vf::lid_cavity_params(100.0);
   p.multigrid_levels = 2;
   p.residual_smoothing = smoothing;
   p.cfl = cfl;
   p.smoothing_fallback_cfl = fallback_cfl;
-  p.max_pseudo_iterations = 400;
+  p.max_pseudo_iterations = max_iterations;
   p.tol_residual_rel = 1e-6;
   p.tol_divergence = 1e-6;
   p.tol_update = 1e-9;
@@ -65,9 +65,7 @@ TEST(SmoothingFallback, RedoesTheFailedStepSmoothedAndMatchesASmoothedRun) {
 // for 19 iterations, to 1e-4 of its first, and then grows by about 19 % an iteration (29 times
 // its smallest at the 40th). Redone, once.
 TEST(SmoothingFallback, AStepStillDivergingAtTheCapFallsBackOnce) {
-  FluidParams p = cavity_params(false, 6.0, 4.0);
-  p.max_pseudo_iterations = 40;
-  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, p);
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, cavity_params(false, 6.0, 4.0, 40));
   const StepReport r = c.solver->step(0.1);
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.pseudo_iterations, 80);
@@ -83,9 +81,7 @@ TEST(SmoothingFallback, AStepStillDivergingAtTheCapFallsBackOnce) {
 
 // Stopped by the cap with a falling residual: left unconverged, unsmoothed.
 TEST(SmoothingFallback, AStepConvergingSlowlyIsNotRedone) {
-  FluidParams p = cavity_params(false, 2.0, 4.0);
-  p.max_pseudo_iterations = 3;
-  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, p);
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, cavity_params(false, 2.0, 4.0, 3));
   const StepReport r = c.solver->step(0.1);
   EXPECT_FALSE(r.converged);
   EXPECT_LT(r.residual, r.residual0);
