@@ -54,7 +54,7 @@ int cmd_keys(bool markdown) {
     if (markdown)
       std::cout << markdown_row(k) << "\n";
     else
-      std::cout << fmt::format("{:<40} {:<10} {:<8} {}\n", k.path, type_name(k), k.unit, k.def ? *k.def : "required");
+      std::cout << fmt::format("{:<40} {:<10} {:<8} {}\n", k.path, type_name(k), k.unit, default_text(k));
   }
   return kExitOk;
 }

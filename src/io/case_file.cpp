@@ -224,7 +224,7 @@ class Validator {
 
   void check_required(const toml::value& table, const std::string& concrete, const std::string& pattern) {
     for (const auto& k : case_keys()) {
-      if (k.def || k.path.rfind(pattern + ".", 0) != 0) continue;
+      if (!k.required() || k.path.rfind(pattern + ".", 0) != 0) continue;
       const std::string rest = k.path.substr(pattern.size() + 1);
       if (rest.find('.') != std::string::npos) continue;
       if (!table.contains(rest))
@@ -409,7 +409,8 @@ void apply_override(toml::value& root, const std::string& text) {
 
 bool has_required_keys(const std::string& section) {
   for (const auto& k : case_keys())
-    if (!k.def && k.path.rfind(section + ".", 0) == 0 && k.path.find('.', section.size() + 1) == std::string::npos)
+    if (k.required() && k.path.rfind(section + ".", 0) == 0 &&
+        k.path.find('.', section.size() + 1) == std::string::npos)
       return true;
   return false;
 }
@@ -449,6 +450,36 @@ void fill_defaults(toml::value& table, const std::string& pattern) {
     rest.resize(rest.size() - 2);
     if (rest.find('.') != std::string::npos || !table.contains(rest)) continue;
     for (auto& e : table.as_table()[rest].as_array()) fill_defaults(e, s.path);
+  }
+}
+
+// The value at a "section.key" path, or nullptr.
+const toml::value* find_value(const toml::value& root, const std::string& path) {
+  const std::size_t dot = path.find('.');
+  const std::string section = path.substr(0, dot), name = path.substr(dot + 1);
+  if (!root.contains(section) || !root.at(section).is_table() || !root.at(section).contains(name)) return nullptr;
+  return &root.at(section).at(name);
+}
+
+// Fills the keys whose default follows another key (schema `derived`, "section.key" paths
+// only), after fill_defaults. One may follow another derived key (solver.cfl follows
+// solver.residual_smoothing, which follows time.steady), so a key waits until the one it
+// follows is set.
+void fill_derived_defaults(toml::value& root) {
+  for (bool filled = true; filled;) {
+    filled = false;
+    for (const auto& k : case_keys()) {
+      if (!k.derived || find_value(root, k.path)) continue;
+      const std::string section = k.path.substr(0, k.path.find('.'));
+      if (!root.contains(section) || !root.at(section).is_table()) continue;
+      const toml::value* on = find_value(root, k.derived->on);
+      const KeySpec* on_spec = find_key(k.derived->on);
+      if (!on && on_spec && on_spec->derived) continue;  // not filled yet
+      const bool cond = on && on->is_boolean() && on->as_boolean();
+      root.as_table()[section].as_table()[k.path.substr(section.size() + 1)] =
+          parse_literal(cond ? k.derived->if_true : k.derived->if_false, kDefaultSource);
+      filled = true;
+    }
   }
 }
 
@@ -546,6 +577,7 @@ CaseFile CaseFile::load(const std::filesystem::path& file, const std::vector<std
     throw InputError(msg);
   }
   fill_defaults(c.root_, "");
+  fill_derived_defaults(c.root_);
   return c;
 }
 

@@ -13,6 +13,11 @@ using T = KeyType;
 KeySpec key(std::string path, T type, std::string unit, std::optional<std::string> def, std::string doc) {
   return KeySpec{std::move(path), type, std::move(unit), std::move(def), std::move(doc)};
 }
+KeySpec key(std::string path, T type, std::string unit, DerivedDefault def, std::string doc) {
+  KeySpec k{std::move(path), type, std::move(unit), std::nullopt, std::move(doc)};
+  k.derived = std::move(def);
+  return k;
+}
 KeySpec positive(KeySpec k) {
   k.min = 0.0;
   k.min_exclusive = true;
@@ -140,7 +145,7 @@ std::vector<KeySpec> build_keys() {
   k.push_back(positive(key("solver.beta", T::number, "-", "2.0",
                            "Artificial compressibility beta (Chorin form dp/dtau + beta div v = 0), in reference "
                            "units.")));
-  k.push_back(positive(key("solver.cfl", T::number, "-", "4.0",
+  k.push_back(positive(key("solver.cfl", T::number, "-", DerivedDefault{"solver.residual_smoothing", "4.0", "2.8"},
                            "Pseudo-time CFL number on the artificial-compressibility wave speed (up to 2.8, the four "
                            "stages' limit, without residual smoothing; up to 6 with it).")));
   k.push_back(positive(key("solver.vnn", T::number, "-", "0.5", "Von Neumann number of the viscous pseudo-time limit.")));
@@ -151,10 +156,10 @@ std::vector<KeySpec> build_keys() {
   k.push_back(between(key("solver.momentum_dissipation", T::number, "-", "0.0",
                           "Fourth-difference dissipation epsilon_4 in the momentum equations."),
                       0.0, 0.25));
-  k.push_back(key("solver.residual_smoothing", T::boolean, "-", "true",
+  k.push_back(key("solver.residual_smoothing", T::boolean, "-", DerivedDefault{"time.steady", "true", "false"},
                   "Implicit residual smoothing (the unfactored operator, solved by Jacobi sweeps). It pays in "
-                  "steady convection-dominated flow; in unsteady steps with a body it cost more than it saved "
-                  "(docs/performance.md)."));
+                  "steady convection-dominated flow, which needs it; in the dual-time steps of unsteady runs it "
+                  "cost more than it saved (docs/performance.md), hence the default."));
   k.push_back(at_least(key("solver.smoothing_fallback_cfl", T::number, "-", "4.0",
                            "With residual_smoothing = false in an unsteady run: the first physical step whose "
                            "pseudo iteration blows up, or ends unconverged with its residual grown to 10 times its "
@@ -508,6 +513,11 @@ std::string type_name(const KeySpec& k) {
   return "?";
 }
 
+std::string default_text(const KeySpec& k) {
+  if (k.derived) return fmt::format("{} if {} else {}", k.derived->if_true, k.derived->on, k.derived->if_false);
+  return k.def ? *k.def : "required";
+}
+
 std::string markdown_row(const KeySpec& k) {
   std::string range;
   if (k.min && k.max)
@@ -521,7 +531,8 @@ std::string markdown_row(const KeySpec& k) {
     choices += ".";
   }
   return fmt::format("| `{}` | {} | {} | {} | {}{}{} |", k.path, type_name(k), k.unit,
-                     k.def ? "`" + *k.def + "`" : "required", k.doc, range, choices);
+                     k.required() ? std::string("required") : fmt::format("`{}`", default_text(k)), k.doc, range,
+                     choices);
 }
 
 int edit_distance(const std::string& a, const std::string& b) {

@@ -72,10 +72,37 @@ TEST(CaseFile, EveryDefaultIsValid) {
   // keys of non-array sections at their defaults via --set.
   const auto p = write_case("defaults.toml", kMinimal);
   std::vector<std::string> sets;
-  for (const auto& k : case_keys())
-    if (k.def && k.path.find("[]") == std::string::npos && k.path.find("<face>") == std::string::npos)
-      sets.push_back(k.path + "=" + *k.def);
+  std::vector<std::string> derived_true;  // the other branch of each derived default
+  for (const auto& k : case_keys()) {
+    if (k.path.find("[]") != std::string::npos || k.path.find("<face>") != std::string::npos) continue;
+    if (k.def) sets.push_back(k.path + "=" + *k.def);
+    if (k.derived) {
+      sets.push_back(k.path + "=" + k.derived->if_false);
+      derived_true.push_back(k.path + "=" + k.derived->if_true);
+    }
+  }
   EXPECT_EQ(load_error(p, sets), "");
+  EXPECT_FALSE(derived_true.empty());
+  EXPECT_EQ(load_error(p, derived_true), "");
+}
+
+TEST(CaseFile, SmoothingAndCflDefaultsFollowTimeSteady) {
+  // Steady runs need the residual smoothing (and take CFL 4 with it); unsteady dual-time steps
+  // run faster without it, at the four stages' limit 2.8. A given key wins and the CFL follows
+  // the smoothing as given.
+  const auto p = write_case("derived.toml", kMinimal);
+  const auto solver = [&](const std::vector<std::string>& sets) {
+    const SolverConfig s = build_case_config(CaseFile::load(p, sets)).solver;
+    return std::pair{s.residual_smoothing, s.cfl};
+  };
+  EXPECT_EQ(solver({}), std::pair(false, 2.8));
+  EXPECT_EQ(solver({"time.steady=true"}), std::pair(true, 4.0));
+  EXPECT_EQ(solver({"solver.residual_smoothing=true"}), std::pair(true, 4.0));
+  EXPECT_EQ(solver({"time.steady=true", "solver.residual_smoothing=false"}), std::pair(false, 2.8));
+  EXPECT_EQ(solver({"time.steady=true", "solver.cfl=5.0"}), std::pair(true, 5.0));
+  const std::string resolved = CaseFile::load(p).resolved();
+  EXPECT_NE(resolved.find("residual_smoothing = false"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("cfl = 2.8"), std::string::npos) << resolved;
 }
 
 TEST(CaseFile, UnknownKeyNamesLineAndSuggests) {
