@@ -16,7 +16,8 @@ set_tests_properties(test_cli PROPERTIES LABELS "unit")
 set_tests_properties(test_cli_slow PROPERTIES LABELS "slow")
 
 # The quick validation cases, asserting their bounds (exit 1 if a row fails).
-# translating_sphere is not in the list: its quick run blows up (docs/validation.md).
+# translating_sphere is not in the list: its quick run fails force_oscillation and takes about
+# 25 min (docs/validation.md); the ten Cate and capsule rows take longer still.
 set(HIBMPM_CI_VALIDATION grid_metrics tgv_uniform tgv_curvilinear couette_polar poiseuille couette_ib
   sphere_re100 rotating_sphere stokes_array cavity_re100 cavity_re1000 inflating_sphere bar_vibration free_body rigid_vs_stiff
   inflating_sphere_fsi)
