@@ -1,6 +1,7 @@
 // The case-file schema against its documentation and its own defaults.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
@@ -56,4 +57,20 @@ TEST(CaseSchema, EditDistanceSuggestsNearMisses) {
   EXPECT_EQ(edit_distance("viscosty", "viscosity"), 1);
   EXPECT_EQ(edit_distance("nodez", "nodes"), 1);
   EXPECT_EQ(edit_distance("", "abc"), 3);
+}
+
+TEST(CaseSchema, DerivedDefaultsFollowATopLevelBooleanKey) {
+  // fill_derived_defaults handles "section.key" paths and boolean conditions only.
+  int derived = 0;
+  for (const auto& k : case_keys()) {
+    if (!k.derived) continue;
+    ++derived;
+    EXPECT_FALSE(k.def) << k.path << " has both a default and a derived one";
+    EXPECT_EQ(std::count(k.path.begin(), k.path.end(), '.'), 1) << k.path;
+    const KeySpec* on = find_key(k.derived->on);
+    ASSERT_NE(on, nullptr) << k.path << " follows the unknown key " << k.derived->on;
+    EXPECT_EQ(on->type, KeyType::boolean) << k.path << " follows " << k.derived->on;
+    EXPECT_EQ(std::count(on->path.begin(), on->path.end(), '.'), 1) << on->path;
+  }
+  EXPECT_GE(derived, 2);
 }
