@@ -100,15 +100,22 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
         const double* __restrict fl = fluid + o;
         const double* __restrict dt = dtv_.data() + o;
         const double* __restrict v = vol + o;
+        // The step of each equation: alpha dtau for the pressure, alpha dtau / (1 + alpha dtau a0)
+        // for the momentum (the BDF term acts on it only); one division per node, not three.
+        thread_local std::vector<double> steps;
+        steps.resize(2 * std::size_t(n));
+        double* __restrict sp = steps.data();
+        double* __restrict sm = sp + n;
+        for (int i = 0; i < n; ++i) {
+          sp[i] = alpha * dt[i];
+          sm[i] = sp[i] / (1.0 + sp[i] * v[i] * a0);
+        }
         for (int c = 0; c < 4; ++c) {
           double* __restrict x = q[c].data() + o;
           const double* __restrict x0 = q0_[c].data() + o;
           const double* __restrict rc = r[c].data() + o;
-          const double a0c = c == 0 ? 0.0 : a0;  // the BDF term acts on the momentum only
-          for (int i = 0; i < n; ++i) {
-            const double adt = alpha * dt[i];
-            x[i] = fl[i] != 0.0 ? x0[i] - adt * rc[i] / (1.0 + adt * v[i] * a0c) : x[i];
-          }
+          const double* __restrict sc = c == 0 ? sp : sm;
+          for (int i = 0; i < n; ++i) x[i] = fl[i] != 0.0 ? x0[i] - sc[i] * rc[i] : x[i];
           // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
           // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
           // times smaller than div_tol.
