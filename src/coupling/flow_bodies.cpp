@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "coupling/wall_gap.hpp"
 #include "ib/mesh_checks.hpp"
 #include "solid/material_points.hpp"
 #include "solid/shape_measures.hpp"
@@ -285,22 +286,29 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
   }
   record_coupling(mpm_ ? mpm_->step(solver, dt) : coupling_->step(solver, dt));
   // Without a contact model a free solid that comes within wall_gap spacings of the domain
-  // boundary ends the run: closer, the probes of its IB nodes facing the wall (up to one spacing
-  // to the node and two beyond it) leave the fluid, and the ten Cate runs blew up at gaps of
-  // 2.0-2.4 spacings. Membranes are left out: a capsule may sit next to a periodic face.
+  // boundary, or would in its next step at its present velocity, ends the run (coupling/wall_gap.hpp):
+  // closer, the probes of its IB nodes facing the wall (up to one spacing to the node and two
+  // beyond it) leave the fluid, and the ten Cate runs blew up at gaps of 2.0-2.4 spacings.
+  // Membranes are left out: a capsule may sit next to a periodic face.
   std::vector<int> solids;
   for (int k = 0; coupling_ && k < coupling_->count(); ++k) solids.push_back(coupling_->body(k).ib_index);
   for (int k = 0; mpm_ && k < mpm_->count(); ++k)
     if (!mpm_->body(k).is_membrane()) solids.push_back(mpm_->body(k).ib_index);
   for (int b : solids) {
     if (!stop_reason_.empty()) break;
-    const Aabb box = bounding_box(bodies_->surfaces()[b].vertices);
+    const std::vector<Vec3>& x = bodies_->surfaces()[b].vertices;
+    std::vector<Vec3> velocity;
+    if (bodies_->deforming(b)) {
+      velocity = bodies_->vertex_motion(b).velocity;
+    } else {
+      velocity.reserve(x.size());
+      for (const Vec3& p : x) velocity.push_back(bodies_->motions()[b].velocity_at(p));
+    }
     const Vec3 centre = bodies_->motions()[b].center * scale_.length;
-    if ((box.lo.array() - wall_gap_ <= domain_.lo.array()).any() ||
-        (box.hi.array() + wall_gap_ >= domain_.hi.array()).any())
+    if (within_gap(swept_box(x, velocity, dt), domain_, wall_gap_))
       stop_reason_ = fmt::format(
-          "stopped: body '{}' came within {:.3g} grid spacings (coupling.wall_gap) of the domain boundary at t = "
-          "{:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m; there is no contact model)",
+          "stopped: body '{}' came within {:.3g} grid spacings (coupling.wall_gap) of the domain boundary, or "
+          "would in its next step, at t = {:.6g} s (centre ({:.4g}, {:.4g}, {:.4g}) m; there is no contact model)",
           names_[b], wall_gap_ / h_near_, solver.time() * scale_.time(), centre[0], centre[1], centre[2]);
   }
   StepReport rep = last_coupling_.fluid;

@@ -54,8 +54,8 @@ class FlowBodies {
   /// NumericalError when the fluid blows up. The report is the last fluid solve's, with
   /// pseudo_iterations counted over every solve of the step.
   StepReport advance(FluidSolver& solver, double dt);
-  /// Non-empty once a rigid body came within coupling.wall_gap spacings of the domain boundary: the run
-  /// ends there (no contact model yet).
+  /// Non-empty once a free solid came within coupling.wall_gap spacings of the domain boundary, or
+  /// would in its next step (coupling/wall_gap.hpp): the run ends there (no contact model yet).
   const std::string& stop_reason() const { return stop_reason_; }
   /// The coupling's report of the last step (its sub-iterations: coupling_history.csv).
   const CouplingReport& last_coupling() const { return last_coupling_; }

@@ -403,9 +403,9 @@ std::vector<KeySpec> build_keys() {
   k.push_back(key("coupling.predictor", T::boolean, "-", "true",
                   "Strong scheme: start a step from the force extrapolated from the last two steps."));
   k.push_back(at_least(key("coupling.wall_gap", T::number, "-", "3.0",
-                           "A free body that comes within this many grid spacings of the domain boundary ends "
-                           "the run (no contact model; the IB nodes facing the wall need about three spacings "
-                           "of fluid for their probes)."),
+                           "A free body that comes within this many grid spacings of the domain boundary, or "
+                           "would in its next step at its present velocity, ends the run (no contact model; the "
+                           "IB nodes facing the wall need about three spacings of fluid for their probes)."),
                        0.0));
   k.push_back(one_of(key("coupling.membrane_load", T::string, "-", "\"balance\"",
                          "Vertex loads of a `membrane`: `balance`, the momentum the discrete fluid equations put "

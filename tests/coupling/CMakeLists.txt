@@ -13,3 +13,5 @@ hibmpm_add_test(test_coupling_fsi SOURCES test_fsi.cpp RANKS 1 2 LABELS coupling
 # of the strong scheme with IQN-ILS (over a minute) runs apart, out of the sanitizer pass.
 hibmpm_add_test(test_coupling_membrane SOURCES test_membrane_coupling.cpp RANKS 1 2 LABELS coupling
   SLOW "*QuasiNewton*")
+# The wall-gap stop of free solids: the box swept in the next step against the margin.
+hibmpm_add_test(test_coupling_wall_gap SOURCES test_wall_gap.cpp LABELS coupling)
