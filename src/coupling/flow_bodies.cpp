@@ -297,13 +297,10 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
   for (int b : solids) {
     if (!stop_reason_.empty()) break;
     const std::vector<Vec3>& x = bodies_->surfaces()[b].vertices;
-    std::vector<Vec3> velocity;
-    if (bodies_->deforming(b)) {
-      velocity = bodies_->vertex_motion(b).velocity;
-    } else {
-      velocity.reserve(x.size());
-      for (const Vec3& p : x) velocity.push_back(bodies_->motions()[b].velocity_at(p));
-    }
+    std::vector<Vec3> rigid_velocity;  // a deforming body carries its vertices' velocities
+    if (!bodies_->deforming(b))
+      for (const Vec3& p : x) rigid_velocity.push_back(bodies_->motions()[b].velocity_at(p));
+    const std::vector<Vec3>& velocity = bodies_->deforming(b) ? bodies_->vertex_motion(b).velocity : rigid_velocity;
     const Vec3 centre = bodies_->motions()[b].center * scale_.length;
     if (within_gap(swept_box(x, velocity, dt), domain_, wall_gap_))
       stop_reason_ = fmt::format(
