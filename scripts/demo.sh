@@ -13,12 +13,10 @@ out=out/demo
 progress=auto
 if [ -t 2 ]; then progress=bar; fi
 # The shipped case on its coarsest sensible grid: 25 x 25 x 69 nodes (3.1 mm across the band
-# around the axis, d/h 4.9), a 1000-triangle sphere, dt = 0.02 s (beta scaled as (1.5/dt)^2 in
-# the case's reference units). It settles about 15 % too slowly there, as with dt = 0.01 s
-# (docs/validation.md); `hibmpm validate tencate_E4` runs the finer grids.
+# around the axis, d/h 4.9), a 1000-triangle sphere, the case's dt = 0.02 s. It settles about
+# 15 % too slowly there (docs/validation.md); `hibmpm validate tencate_E4` runs the finer grids.
 mpirun --oversubscribe -x HIBMPM_PROGRESS="$progress" -np "$ranks" build/bin/hibmpm run cases/tencate_E4.toml \
-  --out "$out" --set 'case.name="demo"' --set 'grid.nodes=[25,25,69]' --set body[0].triangles=1000 \
-  --set time.dt=0.02 --set solver.beta=50 "$@"
+  --out "$out" --set 'case.name="demo"' --set 'grid.nodes=[25,25,69]' --set body[0].triangles=1000 "$@"
 experiment="${HIBMPM_SHARED_DIR:-$HIBMPM_ROOT/../shared}/reference/tencate2002/tencate2002_E4_Re31.9_exp_velocity.csv"
 /usr/bin/python3 tools/plot_settling.py "$out/series.csv" "$out/velocity.png" --experiment "$experiment" \
   --title "demo: ten Cate E4 (Re = 31.9), 25 x 25 x 69"

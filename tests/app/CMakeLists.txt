@@ -17,10 +17,10 @@ set_tests_properties(test_cli_slow PROPERTIES LABELS "slow")
 
 # The quick validation cases, asserting their bounds (exit 1 if a row fails).
 # translating_sphere is not in the list: its quick run fails force_oscillation and takes about
-# 25 min (docs/validation.md); the ten Cate rows take longer still.
+# 25 min (docs/validation.md). Of the ten Cate rows only E4 (about 1 min at dt = 0.02 s) is in.
 set(HIBMPM_CI_VALIDATION grid_metrics tgv_uniform tgv_curvilinear couette_polar poiseuille couette_ib
   sphere_re100 rotating_sphere stokes_array cavity_re100 cavity_re1000 inflating_sphere bar_vibration free_body rigid_vs_stiff
-  inflating_sphere_fsi capsule_G0.05)
+  inflating_sphere_fsi capsule_G0.05 tencate_E4)
 add_test(NAME validate_quick COMMAND hibmpm_cli validate ${HIBMPM_CI_VALIDATION} --quick
   --out ${CMAKE_BINARY_DIR}/validation-quick)
 set_tests_properties(validate_quick PROPERTIES

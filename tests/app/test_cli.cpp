@@ -605,8 +605,8 @@ TEST(Cli, ShippedSettlingKeysConvergeOnTheDemoGrid) {
   const fs::path out = scratch() / "settling_demo_grid";
   fs::remove_all(out);
   const Result r = run("run " + shipped("tencate_E4.toml").string() + " --quiet --out " + out.string() +
-                       " --set grid.nodes=[25,25,69] --set body[0].triangles=1000 --set time.dt=0.02"
-                       " --set solver.beta=50 --set output.field_every=0 --set time.max_steps=4");
+                       " --set grid.nodes=[25,25,69] --set body[0].triangles=1000 --set output.field_every=0"
+                       " --set time.max_steps=4");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto vz = csv_column(out / "series.csv", "sphere.vz");
   const auto it = csv_column(out / "series.csv", "coupling_iterations");
