@@ -195,6 +195,7 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
   copt.aitken = c.coupling.aitken;
   copt.reuse_relaxation = c.coupling.reuse_relaxation;
   copt.fluid_limited = c.coupling.fluid_limited;
+  copt.first_solve_tolerance_factor = c.coupling.first_solve_tolerance_factor;
   copt.quasi_newton = c.coupling.quasi_newton;
   copt.predictor = c.coupling.predictor;
   if (!mpm.empty()) {

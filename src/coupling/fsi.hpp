@@ -48,6 +48,10 @@ struct CouplingOptions {
   bool quasi_newton = false;
   /// First guess of a step's wrench: 2 W^n - W^{n-1} (true) or W^n.
   bool predictor = true;
+  /// A step's first fluid solve ends at per-step tests this many times looser (FluidSolver::step):
+  /// its load only sets the first relaxed update, and the later solves continue from its iterate
+  /// to the full tests. A step is never ended on a loosened solve.
+  double first_solve_tolerance_factor = 1.0;
 };
 
 /// Aitken's Delta^2 relaxation of a vector fixed point x = G(x): x^{k+1} = x^k + omega_k r^k,

@@ -11,41 +11,62 @@
 
 namespace hibmpm {
 
-// NUMERICS §1.6.4 local pseudo-time step
-void local_pseudo_time_step(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
-                            double dt_clip, Field& dtv) {
+namespace {
+// Row by row over all owned nodes, selecting the fluid ones at the end (a branch on the node
+// kind kept the loop scalar). Rect: node_area[l][m] = 0 for m != l (Metrics::rectilinear),
+// terms that add exact zeros and are left out.
+template <bool Rect>
+void local_pseudo_time_step_rows(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
+                                 double dt_clip, Field& dtv) {
   const Grid& g = q.p.grid();
-  dtv.fill(0.0);
   const double beta = prm.beta;
   const double inv_cfl = 1.0 / prm.cfl, inv_vnn_re = 1.0 / (prm.vnn * prm.reynolds);
-  const double* __restrict vol = m.volume.data();
-  const double* U = q.u.data();
-  const double* V = q.v.data();
-  const double* W = q.w.data();
-  const double* A[3][3];
-  for (int l = 0; l < 3; ++l)
-    for (int c = 0; c < 3; ++c) A[l][c] = m.node_area[l][c].data();
-  const std::uint8_t* kind = flags.data();
-  double* __restrict out = dtv.data();
   const Box& ob = g.owned();
+  const int n = ob.extent(0);
   for_each_row(ob, [&](int j, int k) {
-    std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
-    for (int i = ob.lo[0]; i < ob.hi[0]; ++i, ++o) {
-      if (kind[o] != std::uint8_t(NodeKind::fluid)) continue;
+    const std::ptrdiff_t o = g.offset(ob.lo[0], j, k);
+    const double* __restrict vol = m.volume.data() + o;
+    const double* __restrict fl = flags.fluid_mask() + o;
+    const double* __restrict U = q.u.data() + o;
+    const double* __restrict V = q.v.data() + o;
+    const double* __restrict W = q.w.data() + o;
+    const double* __restrict A[3][3];
+    for (int l = 0; l < 3; ++l)
+      for (int c = 0; c < 3; ++c) A[l][c] = m.node_area[l][c].data() + o;
+    double* __restrict out = dtv.data() + o;
+#pragma omp simd
+    for (int i = 0; i < n; ++i) {
       double lam = 0.0, s2 = 0.0;
       for (int l = 0; l < 3; ++l) {
-        const double ax = A[l][0][o], ay = A[l][1][o], az = A[l][2][o];
-        const double un = ax * U[o] + ay * V[o] + az * W[o];
-        const double a2 = ax * ax + ay * ay + az * az;
+        double un, a2;
+        if constexpr (Rect) {
+          const double a = A[l][l][i];
+          un = a * (l == 0 ? U[i] : l == 1 ? V[i] : W[i]);
+          a2 = a * a;
+        } else {
+          const double ax = A[l][0][i], ay = A[l][1][i], az = A[l][2][i];
+          un = ax * U[i] + ay * V[i] + az * W[i];
+          a2 = ax * ax + ay * ay + az * az;
+        }
         lam += std::fabs(un) + std::sqrt(un * un + beta * a2);
         s2 += a2;
       }
-      const double v = vol[o];
-      double dtau = 1.0 / (lam * inv_cfl / v + s2 * inv_vnn_re / (v * v));
-      dtau = std::min(dtau, dt_clip);
-      out[o] = dtau / v;
+      const double v = vol[i];
+      const double dtau = std::min(1.0 / (lam * inv_cfl / v + s2 * inv_vnn_re / (v * v)), dt_clip);
+      out[i] = fl[i] != 0.0 ? dtau / v : 0.0;
     }
   });
+}
+}  // namespace
+
+// NUMERICS §1.6.4 local pseudo-time step, dtau / V at the fluid nodes, 0 elsewhere (the ghosts
+// keep the 0 they were made with: no loop reads them).
+void local_pseudo_time_step(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
+                            double dt_clip, Field& dtv) {
+  if (m.rectilinear)
+    local_pseudo_time_step_rows<true>(m, flags, prm, q, dt_clip, dtv);
+  else
+    local_pseudo_time_step_rows<false>(m, flags, prm, q, dt_clip, dtv);
 }
 
 double residual_smoothing_epsilon(const FluidParams& prm) {

@@ -131,7 +131,7 @@ std::string FluidSolver::divergence_message(const Norms& n, double first, int it
 }
 
 StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
-                                       double reference_residual) {
+                                       double reference_residual, double tolerance_factor) {
   StepReport rep;
   double update = 0.0;
   int m = 0;
@@ -151,11 +151,12 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
       return true;
     }
     const double reference = reference_residual > 0.0 ? reference_residual : rep.residual0;
-    const bool res_ok =
-        pb.steady ? (n.residual <= relative_drop * rep.residual0 || n.residual < params_.tol_residual_abs)
-                  : (n.residual <= params_.tol_residual_rel * reference || n.residual < params_.tol_residual_abs);
-    const bool div_ok = n.divergence < params_.tol_divergence;
-    const bool upd_ok = pb.steady || update < params_.tol_update;
+    const bool res_ok = pb.steady
+                            ? (n.residual <= relative_drop * rep.residual0 || n.residual < params_.tol_residual_abs)
+                            : (n.residual <= tolerance_factor * params_.tol_residual_rel * reference ||
+                               n.residual < params_.tol_residual_abs);
+    const bool div_ok = n.divergence < tolerance_factor * params_.tol_divergence;
+    const bool upd_ok = pb.steady || update < tolerance_factor * params_.tol_update;
     rep.converged = res_ok && div_ok && upd_ok;
     if (observer_)
       observer_({m, n.residual, pb.steady ? rep.residual0 : reference, n.divergence,
@@ -181,10 +182,11 @@ void FluidSolver::take_smoothing_fallback(SmoothingFallback f) {
 // Unsmoothed pseudo iterations at the four stages' CFL limit cost less per dual-time step than
 // smoothed ones where they converge, but the multigrid iteration fails on grids too coarse for a
 // body (below about d/h 5, docs/performance.md); smoothing at a higher CFL converges there.
-StepReport FluidSolver::iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual) {
+StepReport FluidSolver::iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual,
+                                                        double tolerance_factor) {
   if (!step_start_) step_start_ = std::make_unique<FlowState>(*grid_, "step_start_");
   step_start_->copy_from(fine_.q);
-  const StepReport first = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
+  const StepReport first = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual, tolerance_factor);
   // A solve stopped by the cap while its residual still falls is left as it is (smoothing need
   // not help, and would stay on for the whole run); one whose residual has grown well above its
   // smallest is diverging, below the blow-up threshold.
@@ -201,12 +203,12 @@ StepReport FluidSolver::iterate_with_smoothing_fallback(const PseudoProblem& pb,
   fine_.q.copy_from(*step_start_);
   step_start_.reset();
   fine_.apply_boundaries(bcs_, pb);
-  StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
+  StepReport rep = pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual, tolerance_factor);
   rep.pseudo_iterations += first.pseudo_iterations;
   return rep;
 }
 
-StepReport FluidSolver::step(double dt, double reference_residual) {
+StepReport FluidSolver::step(double dt, double reference_residual, double tolerance_factor) {
   if (!(dt > 0.0)) throw InputError("FluidSolver::step: dt must be positive");
   const PseudoProblem pb{bdf_coefficients(dt, have_nm1_ ? dt_prev_ : 0.0), false, have_nm1_};
   fine_.begin_step(bcs_);
@@ -224,9 +226,9 @@ StepReport FluidSolver::step(double dt, double reference_residual) {
     }
   }
   fine_.apply_boundaries(bcs_, pb);
-  const StepReport rep = fallback_armed(pb)
-                             ? iterate_with_smoothing_fallback(pb, reference_residual)
-                             : pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual);
+  const StepReport rep =
+      fallback_armed(pb) ? iterate_with_smoothing_fallback(pb, reference_residual, tolerance_factor)
+                         : pseudo_iterate(pb, params_.max_pseudo_iterations, 0.0, reference_residual, tolerance_factor);
   fine_.qnm1.copy_from(fine_.qn);
   fine_.qn.copy_from(fine_.q);
   have_nm1_ = true;

@@ -102,7 +102,10 @@ class FluidSolver {
   /// blows up, or ends unconverged with its residual grown to 10 times its smallest,
   /// is redone from its initial iterate with smoothing at that CFL, which stays on; the report
   /// counts the pseudo iterations of both attempts.
-  StepReport step(double dt, double reference_residual = 0.0);
+  /// tolerance_factor > 1 loosens the relative-residual, divergence and update tests by that
+  /// factor (not the absolute residual test) for this step: a coupling sub-iteration whose load
+  /// only sets the next interface guess (PartitionedStep, CouplingOptions::first_solve_tolerance_factor).
+  StepReport step(double dt, double reference_residual = 0.0, double tolerance_factor = 1.0);
   /// Set once the smoothing fallback has been taken.
   const std::optional<SmoothingFallback>& smoothing_fallback() const { return fallback_; }
 
@@ -144,11 +147,12 @@ class FluidSolver {
     Vec3 where_x = Vec3::Zero();  // position of `where` (known on every rank)
   };
   StepReport pseudo_iterate(const PseudoProblem& pb, int max_iterations, double relative_drop,
-                            double reference_residual = 0.0);
+                            double reference_residual = 0.0, double tolerance_factor = 1.0);
   Norms residual_norms(const FlowState& r) const;
   /// Empty if the iterate is finite and has not blown up, else what went wrong.
   std::string divergence_message(const Norms& n, double first, int iteration) const;
-  StepReport iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual);
+  StepReport iterate_with_smoothing_fallback(const PseudoProblem& pb, double reference_residual,
+                                             double tolerance_factor);
   /// Records the fallback and switches the smoothing on at its CFL (a fresh one or a restored one).
   void take_smoothing_fallback(SmoothingFallback f);
   bool fallback_armed(const PseudoProblem& pb) const {

@@ -435,12 +435,12 @@ CaseConfig build_case_config(const CaseFile& f) {
   c.ib = {f.string("immersed_boundary.profile"), f.boolean("immersed_boundary.all_fluid_probe"),
           f.number("immersed_boundary.search_radius"), f.number("immersed_boundary.traction_probe"),
           f.string("immersed_boundary.volume_flux_correction")};
-  c.coupling = {f.string("coupling.scheme"),        f.number("coupling.tolerance"),
-                f.number("coupling.relaxation"),    int(f.integer("coupling.max_iterations")),
-                f.boolean("coupling.aitken"),       f.boolean("coupling.predictor"),
-                f.number("coupling.wall_gap"),      f.string("coupling.membrane_load"),
-                f.boolean("coupling.quasi_newton"), f.boolean("coupling.reuse_relaxation"),
-                f.boolean("coupling.fluid_limited")};
+  c.coupling = {f.string("coupling.scheme"),         f.number("coupling.tolerance"),
+                f.number("coupling.relaxation"),     int(f.integer("coupling.max_iterations")),
+                f.boolean("coupling.aitken"),        f.boolean("coupling.predictor"),
+                f.number("coupling.wall_gap"),       f.string("coupling.membrane_load"),
+                f.boolean("coupling.quasi_newton"),  f.boolean("coupling.reuse_relaxation"),
+                f.boolean("coupling.fluid_limited"), f.number("coupling.first_solve_tolerance_factor")};
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     if (c.time.steady && c.bodies[b].moving())
       ck.fail(f.where(fmt::format("body[{}].model", b)),

@@ -84,6 +84,7 @@ struct CouplingConfig {
   bool quasi_newton = false;              // IQN-ILS instead of Aitken (strong scheme)
   bool reuse_relaxation = false;          // Aitken: each step from the last step's first factor
   bool fluid_limited = false;             // a sub-iteration whose fluid solve needs no iteration ends the step
+  double first_solve_tolerance_factor = 1.0;  // a step's first fluid solve at per-step tests this much looser
 };
 
 struct TimeConfig {

@@ -396,6 +396,12 @@ std::vector<KeySpec> build_keys() {
                   "iteration (the fluid already meets its per-step tests for the new interface), even above "
                   "`tolerance`: the coupling cannot get closer than the fluid solve's own accuracy (counted in "
                   "summary.json `fluid_limited_steps`; docs/fsi.md)."));
+  k.push_back(at_least(key("coupling.first_solve_tolerance_factor", T::number, "-", "1.0",
+                           "Strong scheme: a step's first fluid solve ends once the per-step tests "
+                           "(`solver.rel_tol`, `div_tol`, `update_tol`) hold this many times looser. Its load only "
+                           "sets the first relaxed update; the later solves continue from its iterate to the full "
+                           "tests, and a step never ends on the loosened one (docs/fsi.md)."),
+                       1.0));
   k.push_back(key("coupling.quasi_newton", T::boolean, "-", "false",
                   "Strong scheme: IQN-ILS (an inverse Jacobian fitted to the step's iterates) instead of Aitken "
                   "after the first relaxed sub-iteration; for membranes, whose many shape modes no single factor "

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "coupling/fsi.hpp"
@@ -99,7 +100,8 @@ struct Release {
   double acceleration = 0.0;        // mean dV_z/dt over the run
   double weight = 0.0, mass = 0.0;  // net weight (m - rho_f V) |g| and m
   double max_change = 0.0;          // largest interface change at the end of a step
-  int fluid_solves = 0, steps = 0;
+  int fluid_solves = 0, steps = 0, pseudo_iterations = 0;
+  int fewest_solves = std::numeric_limits<int>::max();  // of any step
   bool converged = true;
 };
 
@@ -149,23 +151,26 @@ void release(ReleaseBox& box, Coupling& fsi, Release& out) {
   for (int s = 1; s <= out.steps; ++s) {
     const CouplingReport rep = fsi.step(*box.c.solver, kDt);
     out.fluid_solves += rep.iterations;
+    out.fewest_solves = std::min(out.fewest_solves, rep.iterations);
+    out.pseudo_iterations += rep.pseudo_iterations;
     out.converged = out.converged && rep.converged;
     out.max_change = std::max(out.max_change, rep.interface_change);
   }
 }
 
-CouplingOptions coupling_options(CouplingScheme scheme) {
+CouplingOptions coupling_options(CouplingScheme scheme, double first_solve_tolerance_factor = 1.0) {
   CouplingOptions copt;
   copt.scheme = scheme;
   copt.tolerance = 1e-4;
+  copt.first_solve_tolerance_factor = first_solve_tolerance_factor;
   return copt;
 }
 
-Release release_sphere(double density_ratio, CouplingScheme scheme) {
+Release release_sphere(double density_ratio, CouplingScheme scheme, double first_solve_tolerance_factor = 1.0) {
   ReleaseBox box = release_box();
   const double volume = enclosed_volume(box.sphere.vertices, box.sphere.triangles);
   FreeRigidBody body{0, RigidBody(box.sphere, solid_mass_properties(box.sphere, density_ratio)), volume, 0.5};
-  RigidBodyCoupling fsi(*box.ib, {body}, Vec3(0, 0, -1), coupling_options(scheme));
+  RigidBodyCoupling fsi(*box.ib, {body}, Vec3(0, 0, -1), coupling_options(scheme, first_solve_tolerance_factor));
   Release out;
   release(box, fsi, out);
   out.mass = fsi.body(0).body.mass();
@@ -233,6 +238,24 @@ TEST(RigidBodyCoupling, StrongCouplingLiftsALightSphereByTheSameAddedMass) {
   std::printf("discrete added mass %.4f = %.3f rho_f V; fluid solves per step: heavy %.2f, light %.2f\n", added_mass,
               added_mass / (light.mass / 0.3), double(heavy.fluid_solves) / heavy.steps,
               double(light.fluid_solves) / light.steps);
+}
+
+// CouplingOptions::first_solve_tolerance_factor: the first solve of a step stops early, and the
+// later ones carry its iterate to the full per-step tests, so no step ends on the loosened solve
+// and the fall is the one of the full tests to the coupling tolerance.
+TEST(RigidBodyCoupling, ALoosenedFirstSolveNeverEndsAStepAndKeepsTheFall) {
+  const Release& tight = heavy_strong();
+  const Release loose = release_sphere(8.0, CouplingScheme::strong, 5.0);
+  EXPECT_TRUE(loose.converged);
+  EXPECT_LE(loose.max_change, 1e-4);
+  EXPECT_EQ(tight.fewest_solves, 1);  // with the full tests some step ends on its first solve
+  EXPECT_GE(loose.fewest_solves, 2);
+  EXPECT_NEAR(loose.acceleration / tight.acceleration, 1.0, 1e-4);
+  std::printf(
+      "pseudo iterations over %d steps: %d with the full tests (%d fluid solves), %d loosened (%d); acceleration "
+      "%+.1e of the full tests'; fewest solves in a step %d and %d\n",
+      tight.steps, tight.pseudo_iterations, tight.fluid_solves, loose.pseudo_iterations, loose.fluid_solves,
+      loose.acceleration / tight.acceleration - 1.0, tight.fewest_solves, loose.fewest_solves);
 }
 
 // A checkpoint keeps the bodies' states, the last wrench, the wrench before it (for the
