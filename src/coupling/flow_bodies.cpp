@@ -298,10 +298,13 @@ StepReport FlowBodies::advance(FluidSolver& solver, double dt) {
   for (int b : solids) {
     if (!stop_reason_.empty()) break;
     const std::vector<Vec3>& x = bodies_->surfaces()[b].vertices;
+    const bool deforming = bodies_->deforming(b);
     std::vector<Vec3> rigid_velocity;  // a deforming body carries its vertices' velocities
-    if (!bodies_->deforming(b))
+    if (!deforming) {
+      rigid_velocity.reserve(x.size());
       for (const Vec3& p : x) rigid_velocity.push_back(bodies_->motions()[b].velocity_at(p));
-    const std::vector<Vec3>& velocity = bodies_->deforming(b) ? bodies_->vertex_motion(b).velocity : rigid_velocity;
+    }
+    const std::vector<Vec3>& velocity = deforming ? bodies_->vertex_motion(b).velocity : rigid_velocity;
     const Vec3 centre = bodies_->motions()[b].center * scale_.length;
     if (within_gap(swept_box(x, velocity, dt), domain_, wall_gap_))
       stop_reason_ = fmt::format(

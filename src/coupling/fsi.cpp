@@ -87,9 +87,9 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
       solver.params().extrapolate_guess = false;
       ib.update_again(solver, t1);
     }
-    const double looseness = k == 0 ? opt_.first_solve_tolerance_factor : 1.0;
+    const bool loosened = k == 0 && opt_.first_solve_tolerance_factor > 1.0;
     try {
-      rep.fluid = solver.step(dt, first_residual, looseness);
+      rep.fluid = solver.step(dt, first_residual, loosened ? opt_.first_solve_tolerance_factor : 1.0);
     } catch (...) {
       solver.params().extrapolate_guess = extrapolate;
       throw;
@@ -107,7 +107,7 @@ CouplingReport PartitionedStep::run(FluidSolver& solver, ImmersedBodies& ib, dou
     sub.pseudo_iterations = rep.fluid.pseudo_iterations;
     sub.residual_rel = first_residual > 0.0 ? rep.fluid.residual / first_residual : 0.0;
     sub.interface_change = rep.interface_change;
-    if (rep.interface_change <= opt_.tolerance && looseness == 1.0) break;  // never on a loosened solve
+    if (rep.interface_change <= opt_.tolerance && !loosened) break;  // never on a loosened solve
     if (opt_.fluid_limited && k > 0 && rep.fluid.pseudo_iterations == 0) {
       rep.fluid_limited = true;
       break;
