@@ -50,19 +50,35 @@ void FluidLevel::apply_boundaries(const BoundaryConditions& bcs, const PseudoPro
   bc_.apply(bcs, pb.bdf, pb.steady ? nullptr : &qn, pb.steady || !pb.have_nm1 ? nullptr : &qnm1, q);
 }
 
+void FluidLevel::set_history_source(const PseudoProblem& pb) {
+  if (pb.steady) return;
+  if (!history_) history_ = std::make_unique<FlowState>(*grid_, "history_");
+  const double a1 = pb.bdf.a1, a2 = pb.bdf.a2;
+  const double* __restrict vol = metrics_->volume.data();
+  for (int c = 1; c < 4; ++c) {
+    double* __restrict h = (*history_)[c].data();
+    const double* __restrict xn = qn[c].data();
+    const double* __restrict xm = qnm1[c].data();
+    for_index_chunks(history_->p.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t o = b; o < e; ++o) h[o] = vol[o] * (a1 * xn[o] + a2 * xm[o]);
+    });
+  }
+}
+
 void FluidLevel::residual(const FluidParams& prm, const PseudoProblem& pb, bool use_stage_start,
                           FlowState& res) const {
-  // NUMERICS §1.6.1 BDF2 physical-time term, momentum only (I_0), in the flux pass.
-  const PhysicalTimeTerm time_term{pb.bdf, use_stage_start && prm.point_implicit ? &q0_ : &q, &qn, &qnm1};
-  compute_residual(*metrics_, flags, closure_, prm, q, res, pb.steady ? nullptr : &time_term);
-  if (forcing)
-    for (int c = 0; c < 4; ++c) {
-      double* __restrict rc = res[c].data();
-      const double* __restrict fc = (*forcing)[c].data();
-      for_index_chunks(res[c].size(), [&](std::size_t b, std::size_t e) {
-        for (std::size_t o = b; o < e; ++o) rc[o] += fc[o];
-      });
-    }
+  ResidualSources src;
+  if (!pb.steady) {
+    // NUMERICS §1.6.1 BDF2 physical-time term, momentum only (I_0)
+    src.a0 = pb.bdf.a0;
+    src.x = use_stage_start && prm.point_implicit ? &q0_ : &q;
+  }
+  if (forcing) {
+    for (int c = 0; c < 4; ++c) src.s[c] = (*forcing)[c].data();
+  } else if (history_ && !pb.steady) {
+    for (int c = 1; c < 4; ++c) src.s[c] = (*history_)[c].data();
+  }
+  compute_residual(*metrics_, flags, closure_, prm, q, res, src);
   if (has_ib_ && prm.ib_volume_flux_correction) correct_ib_volume_flux(*metrics_, ib_faces_, prm, q, res);
   if (!fluid_volumes_.empty()) remove_mass_imbalance(*metrics_, flags, fluid_volumes_, !closed_, res);
 }
@@ -115,12 +131,22 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
           const double* __restrict x0 = q0_[c].data() + o;
           const double* __restrict rc = r[c].data() + o;
           const double* __restrict sc = c == 0 ? sp : sm;
-          for (int i = 0; i < n; ++i) x[i] = fl[i] != 0.0 ? x0[i] - sc[i] * rc[i] : x[i];
           // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
           // bounded through div_tol: an absolute bound on it would ask for a divergence beta dtau
           // times smaller than div_tol.
-          if (stage == 3 && c > 0)
-            for (int i = 0; i < n; ++i) plane_upd = std::max(plane_upd, fl[i] * std::fabs(x[i] - x0[i]));
+          if (stage == 3 && c > 0) {
+            double row_upd = 0.0;
+#pragma omp simd reduction(max : row_upd)
+            for (int i = 0; i < n; ++i) {
+              const double d = fl[i] != 0.0 ? -sc[i] * rc[i] : 0.0;
+              x[i] = fl[i] != 0.0 ? x0[i] + d : x[i];
+              row_upd = std::max(row_upd, std::fabs(d));
+            }
+            plane_upd = std::max(plane_upd, row_upd);
+          } else {
+#pragma omp simd
+            for (int i = 0; i < n; ++i) x[i] = fl[i] != 0.0 ? x0[i] - sc[i] * rc[i] : x[i];
+          }
         }
       }
       return plane_upd;

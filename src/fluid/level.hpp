@@ -53,10 +53,15 @@ class FluidLevel {
   using ImmersedBoundaryHook = std::function<void(FlowState& q)>;
   ImmersedBoundaryHook immersed_boundary;
 
-  /// R*(Q) = R(Q) + V (a0 Q_t + a1 Q^n + a2 Q^{n-1}) + P into r, with Q_t = q0
-  /// under the point-implicit treatment (NUMERICS §1.6.3) and q otherwise, P
-  /// the FAS forcing if any, and the closed-domain compatibility correction
-  /// (residual.hpp) applied last. q must be exchanged, boundaries applied.
+  /// The finest level's BDF history V (a1 Q^n + a2 Q^{n-1}) of the physical step pb (nothing
+  /// if steady), formed once per fluid solve: qn and qnm1 set first.
+  void set_history_source(const PseudoProblem& pb);
+
+  /// R*(Q) = R(Q) + V a0 Q_t + S into r, with Q_t = q0 under the point-implicit treatment
+  /// (NUMERICS §1.6.3) and q otherwise, S the BDF history (finest level, set_history_source)
+  /// or the FAS forcing P (a coarse level, where P holds the restricted fine history: the coarse
+  /// one would cancel in P), and the closed-domain compatibility correction (residual.hpp)
+  /// applied last. q must be exchanged, boundaries applied.
   void residual(const FluidParams& prm, const PseudoProblem& pb, bool use_stage_start, FlowState& r) const;
   /// compute_face_flux of the current state with this level's dissipation closure.
   std::array<double, 4> face_flux(const FluidParams& prm, int l, std::ptrdiff_t o) const;
@@ -88,6 +93,7 @@ class FluidLevel {
   bool has_ib_ = false;  // some node is an IB node: the §2.10 volume-flux correction applies
   bool closed_ = true;  // no face fixes the pressure: the continuity residual needs the compatibility correction
   std::vector<double> fluid_volumes_;  // per region, for that correction (empty: none applies)
+  std::unique_ptr<FlowState> history_;  // set_history_source's S
   FlowState q0_, rhs_, old_;
   Field dtv_;
 };

@@ -112,27 +112,39 @@ void restrict_residual(const FlowState& fr, const NodeFlags& coarse_flags, FlowS
 void prolong_correction(const FlowState& dc, const NodeFlags& fine_flags, FlowState& fine) {
   const Grid& cg = dc.p.grid();
   const Grid& fg = fine.p.grid();
-  const std::ptrdiff_t s[3] = {cg.stride(0), cg.stride(1), cg.stride(2)};
-  parallel_for_each(fg.owned(), [&](int i, int j, int k) {
-    const auto of = fg.offset(i, j, k);
-    if (!fine_flags.is_fluid(of)) return;
-    // Fine node i sits on coarse node i/2 (even) or between (i-1)/2 and (i+1)/2 (odd).
-    const int idx[3] = {i, j, k};
-    int base[3];
-    bool odd[3];
-    for (int d = 0; d < 3; ++d) {
-      odd[d] = (idx[d] & 1) != 0;
-      base[d] = (idx[d] - (odd[d] ? 1 : 0)) / 2;  // exact for negative periodic ghosts too
-    }
-    const auto oc = cg.offset(base[0], base[1], base[2]);
+  const Box& ob = fg.owned();
+  const double* __restrict mask = fine_flags.fluid_mask();
+  // Fine node i sits on coarse node i/2 (even) or between (i-1)/2 and (i+1)/2 (odd).
+  const auto coarse_base = [](int i) { return (i - (i & 1)) / 2; };  // exact for negative periodic ghosts too
+  const int ic0 = coarse_base(ob.lo[0]);
+  const int nc = coarse_base(ob.hi[0] - 1) + 2 - ic0;
+  const int n = ob.extent(0);
+  // Row by row: the coarse row (or the sum of the two or four rows the fine row lies between),
+  // then the fine row from it, so that both loops run over contiguous memory.
+  for_each_row(ob, [&](int j, int k) {
+    const int jb = coarse_base(j), kb = coarse_base(k);
+    const int rows_j = 1 + (j & 1), rows_k = 1 + (k & 1);
+    const double on_node = 1.0 / (rows_j * rows_k), between = 0.5 * on_node;
+    thread_local std::vector<double> line;
+    line.resize(std::size_t(nc));
+    double* __restrict t = line.data();
+    const std::ptrdiff_t of = fg.offset(ob.lo[0], j, k);
+    const double* __restrict fl = mask + of;
+    const int parity = ob.lo[0] & 1;
     for (int c = 0; c < 4; ++c) {
       const double* x = dc[c].data();
-      double sum = 0.0;
-      for (int b = 0; b <= (odd[2] ? 1 : 0); ++b)
-        for (int a = 0; a <= (odd[1] ? 1 : 0); ++a)
-          for (int e = 0; e <= (odd[0] ? 1 : 0); ++e) sum += x[oc + e * s[0] + a * s[1] + b * s[2]];
-      const int corners = (odd[0] ? 2 : 1) * (odd[1] ? 2 : 1) * (odd[2] ? 2 : 1);
-      fine[c].data()[of] += sum / corners;
+      std::fill(t, t + nc, 0.0);
+      for (int b = 0; b < rows_k; ++b)
+        for (int a = 0; a < rows_j; ++a) {
+          const double* __restrict xr = x + cg.offset(ic0, jb + a, kb + b);
+          for (int i = 0; i < nc; ++i) t[i] += xr[i];
+        }
+      double* __restrict y = fine[c].data() + of;
+      for (int i = 0; i < n; ++i) {
+        const int ib = (i + parity) / 2;  // base of fine node ob.lo[0] + i, relative to ic0
+        const double d = ((i + parity) & 1) != 0 ? between * (t[ib] + t[ib + 1]) : on_node * t[ib];
+        y[i] = fl[i] != 0.0 ? y[i] + d : y[i];
+      }
     }
   });
 }

@@ -156,7 +156,7 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
 
 // Face fluxes of a rank's interior nodes, each face evaluated once, all three
 // directions fused into one pass that writes R once per node:
-//   R_p = sum_l F^l_{p+1/2} - F^l_{p-1/2}   (then masked and forced when fluid != nullptr).
+//   R_p = sum_l F^l_{p+1/2} - F^l_{p-1/2}   (then forced, sourced and masked).
 // The faces below the current row (y) and plane (z) are kept from the previous
 // row and plane.
 struct FluxWorkspace {
@@ -165,9 +165,10 @@ struct FluxWorkspace {
   double* y[2][4];
   double* z[2][4];  // planes of faces k -/+ 1/2, row j at offset j * n0
   double* closure[5];  // face_fluxes' scratch rows
+  double* zeros;       // a row of zeros for the absent terms
   void size(int n0, int n1) {
     const std::size_t nx = std::size_t(n0) + 1, row = std::size_t(n0), plane = row * std::size_t(n1);
-    store.resize(4 * (nx + 2 * row + 2 * plane) + 5 * nx);
+    store.resize(4 * (nx + 2 * row + 2 * plane) + 6 * nx);
     double* p = store.data();
     for (int c = 0; c < 4; ++c, p += nx) x[c] = p;
     for (auto& yb : y)
@@ -178,12 +179,14 @@ struct FluxWorkspace {
       c = p;
       p += nx;
     }
+    zeros = p;
+    std::fill(zeros, zeros + nx, 0.0);
   }
 };
 
 template <bool Rect>
 void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, int k_first, int k_end,
-                             const double* fluid, const double* vol, const double force[3], const PhysicalTimeTerm* tt,
+                             const double* fluid, const double* vol, const double force[3], const ResidualSources& src,
                              FlowState& r) {
   const int n0 = b.extent(0), n1 = b.extent(1);
   thread_local FluxWorkspace w;  // grows to the largest grid, then reused: no allocation per call
@@ -213,31 +216,18 @@ void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, 
         const double* __restrict fzl = zlo[c] + zr;
         const double* __restrict fzh = zrow_hi[c];
         double* __restrict rc = R[c] + o;
-        if (fluid == nullptr) {
+        // Body force (NUMERICS §1.1 item 5), the time term and the source; the fluid mask (IB,
+        // solid, boundary: R = 0). Absent terms read a row of zeros, which stays in L1.
+        const double* __restrict fl = fluid + o;
+        const double* __restrict v = vol + o;
+        const double fc = c == 0 ? 0.0 : force[c - 1];
+        const double a0 = c == 0 ? 0.0 : src.a0;
+        const double* __restrict x = c > 0 && src.x ? (*src.x)[c].data() + o : w.zeros;
+        const double* __restrict s = src.s[c] ? src.s[c] + o : w.zeros;
 #pragma omp simd
-          for (int i = 0; i < n0; ++i) rc[i] = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-        } else {
-          // Body force (NUMERICS §1.1 item 5) and the fluid mask (IB, solid, boundary: R = 0).
-          const double* __restrict fl = fluid + o;
-          const double* __restrict v = vol + o;
-          const double fc = c == 0 ? 0.0 : force[c - 1];
-          if (c == 0 || tt == nullptr) {
-#pragma omp simd
-            for (int i = 0; i < n0; ++i) {
-              const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-              rc[i] = fl[i] != 0.0 ? sum - v[i] * fc : 0.0;
-            }
-          } else {
-            const double* __restrict x = (*tt->x)[c].data() + o;
-            const double* __restrict xn = (*tt->qn)[c].data() + o;
-            const double* __restrict xm = (*tt->qnm1)[c].data() + o;
-            const double a0 = tt->bdf.a0, a1 = tt->bdf.a1, a2 = tt->bdf.a2;
-#pragma omp simd
-            for (int i = 0; i < n0; ++i) {
-              const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-              rc[i] = fl[i] != 0.0 ? (sum - v[i] * fc) + v[i] * (a0 * x[i] + a1 * xn[i] + a2 * xm[i]) : 0.0;
-            }
-          }
+        for (int i = 0; i < n0; ++i) {
+          const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+          rc[i] = fl[i] != 0.0 ? ((sum - v[i] * fc) + v[i] * (a0 * x[i])) + s[i] : 0.0;
         }
       }
       std::swap(ylo, yhi);
@@ -248,12 +238,12 @@ void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, 
 
 template <bool Rect>
 void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, const double* vol, const double force[3],
-                     const PhysicalTimeTerm* tt, FlowState& r) {
+                     const ResidualSources& src, FlowState& r) {
   const Box b = interior_box(g);
   // Each thread's slab of planes starts with the z-faces below its first plane: one plane of
   // faces evaluated twice per thread boundary.
   for_plane_slabs(b, [&](int k_first, int k_end) {
-    fused_flux_sums_of_slab<Rect>(g, in, b, k_first, k_end, fluid, vol, force, tt, r);
+    fused_flux_sums_of_slab<Rect>(g, in, b, k_first, k_end, fluid, vol, force, src, r);
   });
 }
 
@@ -302,15 +292,15 @@ FluxInputs flux_inputs(const Metrics& m, const DissipationClosure& closure, cons
 }
 
 void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidParams& prm, const FlowState& q,
-               const double* fluid, const PhysicalTimeTerm* tt, FlowState& r) {
+               const double* fluid, const ResidualSources& sources, FlowState& r) {
   const Grid& g = q.p.grid();
   const FluxInputs in = flux_inputs(m, closure, prm, q);
   zero_boundary_nodes(g, r);
   const double* vol = m.volume.data();
   if (m.rectilinear)
-    fused_flux_sums<true>(g, in, fluid, vol, prm.body_force.data(), tt, r);
+    fused_flux_sums<true>(g, in, fluid, vol, prm.body_force.data(), sources, r);
   else
-    fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), tt, r);
+    fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), sources, r);
 }
 
 template <int L>
@@ -341,8 +331,8 @@ std::array<double, 4> compute_face_flux(const Metrics& m, const DissipationClosu
 
 // NUMERICS §1.3-1.5: R = sum over faces of (convective + pressure - viscous + dissipation) - V f
 void compute_residual(const Metrics& m, const NodeFlags& flags, const DissipationClosure& closure,
-                      const FluidParams& prm, const FlowState& q, FlowState& r, const PhysicalTimeTerm* time_term) {
-  flux_sums(m, closure, prm, q, flags.fluid_mask(), time_term, r);
+                      const FluidParams& prm, const FlowState& q, FlowState& r, const ResidualSources& sources) {
+  flux_sums(m, closure, prm, q, flags.fluid_mask(), sources, r);
 }
 
 namespace {

@@ -22,22 +22,21 @@ struct DissipationClosure;
 /// first and last node of every non-periodic direction.
 Box interior_box(const Grid& grid);
 
-/// The physical-time term of the momentum equations, V (a0 X + a1 Q^n + a2 Q^{n-1})
-/// (NUMERICS §1.6.1 BDF2), added to R at the fluid nodes in the same pass as the fluxes.
-struct PhysicalTimeTerm {
-  BdfCoefficients bdf;
-  const FlowState* x;  // the state the a0 term acts on (Q, or the stage start when point implicit)
-  const FlowState* qn;
-  const FlowState* qnm1;
+/// The terms of R* that are not fluxes, added at the fluid nodes in the same pass as the fluxes:
+/// the momentum's V a0 X of the BDF2 physical-time term (NUMERICS §1.6.1) and a source S that does
+/// not depend on Q (the BDF history V (a1 Q^n + a2 Q^{n-1}), or a coarse level's FAS forcing),
+/// precomputed so that the pass reads one array for it, not two or three.
+struct ResidualSources {
+  double a0 = 0.0;                   // 0: steady
+  const FlowState* x = nullptr;      // the state a0 acts on (Q, or the stage start when point implicit)
+  std::array<const double*, 4> s{};  // per equation (p, u, v, w): S, or null for none
 };
 
-/// R(Q) on the owned nodes, plus the physical-time term if one is given; R = 0 at every node
-/// that is not fluid. Q must have valid ghost values (exchanged, boundary conditions applied).
-/// R's ghost values are garbage on return. No allocation after the first call on a grid size,
-/// no virtual calls.
+/// R(Q) on the owned nodes, plus the sources if given; R = 0 at every node that is not fluid.
+/// Q must have valid ghost values (exchanged, boundary conditions applied). R's ghost values
+/// are garbage on return. No allocation after the first call on a grid size, no virtual calls.
 void compute_residual(const Metrics& metrics, const NodeFlags& flags, const DissipationClosure& closure,
-                      const FluidParams& params, const FlowState& q, FlowState& r,
-                      const PhysicalTimeTerm* time_term = nullptr);
+                      const FluidParams& params, const FlowState& q, FlowState& r, const ResidualSources& sources = {});
 
 /// The flux (convective + pressure - viscous + dissipation) of the four equations through the
 /// face between the node at offset o and its neighbour o + e_l: the term R at o adds and R at

@@ -212,6 +212,7 @@ StepReport FluidSolver::step(double dt, double reference_residual, double tolera
   if (!(dt > 0.0)) throw InputError("FluidSolver::step: dt must be positive");
   const PseudoProblem pb{bdf_coefficients(dt, have_nm1_ ? dt_prev_ : 0.0), false, have_nm1_};
   fine_.begin_step(bcs_);
+  fine_.set_history_source(pb);
   if (mg_) mg_->begin_step(fine_, bcs_);
   if (params_.extrapolate_guess && have_nm1_) {
     // Second-order initial guess for the pseudo iterations (values of non-fluid nodes are left alone).
