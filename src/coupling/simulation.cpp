@@ -273,6 +273,7 @@ class Run {
                                               "divergence",
                                               "update",
                                               "converged",
+                                              "tolerance_factor",
                                               "worst_i",
                                               "worst_j",
                                               "worst_k",
@@ -300,10 +301,10 @@ class Run {
       // The step's end time as the solver will hold it (the same operations), so that a resume at
       // it keeps the rows of its own step.
       const double t = steady ? sim_time() : (solver_->time() + cfg_.time.dt / scale_.time()) * scale_.time();
-      history_->append(t,
-                       {double(step), double(history_solve_), double(steady ? step : r.iteration), r.residual,
-                        reference > 0.0 ? r.residual / reference : 0.0, r.divergence, r.update, r.converged ? 1.0 : 0.0,
-                        double(r.worst[0]), double(r.worst[1]), double(r.worst[2]), x[0], x[1], x[2]});
+      history_->append(
+          t, {double(step), double(history_solve_), double(steady ? step : r.iteration), r.residual,
+              reference > 0.0 ? r.residual / reference : 0.0, r.divergence, r.update, r.converged ? 1.0 : 0.0,
+              r.tolerance_factor, double(r.worst[0]), double(r.worst[1]), double(r.worst[2]), x[0], x[1], x[2]});
     });
   }
 

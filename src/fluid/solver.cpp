@@ -160,7 +160,8 @@ StepReport FluidSolver::pseudo_iterate(const PseudoProblem& pb, int max_iteratio
     rep.converged = res_ok && div_ok && upd_ok;
     if (observer_)
       observer_({m, n.residual, pb.steady ? rep.residual0 : reference, n.divergence,
-                 m == 0 ? std::numeric_limits<double>::quiet_NaN() : update, n.where, n.where_x, rep.converged});
+                 m == 0 ? std::numeric_limits<double>::quiet_NaN() : update, n.where, n.where_x, rep.converged,
+                 tolerance_factor});
     return rep.converged || m >= max_iterations;
   };
   for (;; ++m) {

@@ -39,6 +39,7 @@ struct PseudoIterationRecord {
   Int3 worst{0, 0, 0};      // global node of the largest momentum residual
   Vec3 worst_x = Vec3::Zero();
   bool converged = false;  // every test of §1.7 met at this iterate
+  double tolerance_factor = 1.0;  // the solve's rel_tol, div_tol and update_tol are this many times looser
 };
 
 /// The step at which the unsmoothed pseudo iteration failed and residual smoothing was switched

@@ -404,10 +404,13 @@ int plot_shapes(const fs::path& run_dir, const fs::path& png, const std::string&
 
 // pseudo_history.csv of the unsteady run in `dir` against its series.csv: per step as many
 // fluid solves as coupling iterations (one without a coupling), each with its iterates 0 .. N in
-// order, and the N of all of them adding up to the step's pseudo_iterations.
-void expect_pseudo_history_matches_series(const fs::path& dir) {
+// order, and the N of all of them adding up to the step's pseudo_iterations; the first solve of a
+// step tested `first_solve_factor` times looser than the others.
+void expect_pseudo_history_matches_series(const fs::path& dir, double first_solve_factor = 1.0) {
   const fs::path h = dir / "pseudo_history.csv", series = dir / "series.csv";
   const auto step = csv_column(h, "step"), solve = csv_column(h, "solve"), it = csv_column(h, "iteration");
+  const auto factor = csv_column(h, "tolerance_factor");
+  ASSERT_EQ(factor.size(), step.size());
   const auto steps = csv_column(series, "step"), total = csv_column(series, "pseudo_iterations");
   auto solves = csv_column(series, "coupling_iterations");
   if (solves.empty()) solves.assign(steps.size(), 1.0);
@@ -425,6 +428,7 @@ void expect_pseudo_history_matches_series(const fs::path& dir) {
         EXPECT_EQ(it[row], it[row - 1] + 1.0) << "row " << row;
         EXPECT_EQ(solve[row], solve[row - 1]) << "row " << row;
       }
+      EXPECT_EQ(factor[row], solve[row] == 0.0 ? first_solve_factor : 1.0) << "row " << row;
       if (row + 1 == step.size() || it[row + 1] == 0.0) sum += it[row];  // a solve's last iterate
     }
     EXPECT_EQ(count, int(solves[n])) << "step " << steps[n];
@@ -680,7 +684,7 @@ TEST(Cli, RigidSphereSettlesThroughTheCouplingResumesBitIdenticallyAndAgreesOnTw
   const std::string summary = slurp(full / "summary.json");
   EXPECT_NE(summary.find("\"unconverged_steps\": 0"), std::string::npos) << summary;
   EXPECT_EQ(read_back(full / "surfaces/sphere_000006.vtp", kSurfaceArrays), 0);
-  expect_pseudo_history_matches_series(full);
+  expect_pseudo_history_matches_series(full, 5.0);           // the case's coupling.first_solve_tolerance_factor
   expect_coupling_history_matches_series(full, 1e-3, true);  // the case sets coupling.fluid_limited
   const fs::path png = full / "convergence.png";
   EXPECT_EQ(plot_tool("plot_pseudo_history.py", (full / "pseudo_history.csv").string() + " " + png.string(), png), 0);
