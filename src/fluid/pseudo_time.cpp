@@ -14,13 +14,15 @@ namespace hibmpm {
 namespace {
 // Row by row over all owned nodes, selecting the fluid ones at the end (a branch on the node
 // kind kept the loop scalar). Rect: node_area[l][m] = 0 for m != l (Metrics::rectilinear),
-// terms that add exact zeros and are left out.
-template <bool Rect>
+// terms that add exact zeros and are left out; uniform: node_area[l][l] and the volume are
+// constants at the fluid nodes (Metrics::uniform), all interior.
+template <MetricKind K>
 void local_pseudo_time_step_rows(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
                                  double dt_clip, Field& dtv) {
   const Grid& g = q.p.grid();
   const double beta = prm.beta;
   const double inv_cfl = 1.0 / prm.cfl, inv_vnn_re = 1.0 / (prm.vnn * prm.reynolds);
+  constexpr bool Rect = K != MetricKind::general, Uniform = K == MetricKind::uniform;
   const Box& ob = g.owned();
   const int n = ob.extent(0);
   for_each_row(ob, [&](int j, int k) {
@@ -40,7 +42,7 @@ void local_pseudo_time_step_rows(const Metrics& m, const NodeFlags& flags, const
       for (int l = 0; l < 3; ++l) {
         double un, a2;
         if constexpr (Rect) {
-          const double a = A[l][l][i];
+          const double a = Uniform ? m.uniform_area[l] : A[l][l][i];
           un = a * (l == 0 ? U[i] : l == 1 ? V[i] : W[i]);
           a2 = a * a;
         } else {
@@ -51,7 +53,7 @@ void local_pseudo_time_step_rows(const Metrics& m, const NodeFlags& flags, const
         lam += std::fabs(un) + std::sqrt(un * un + beta * a2);
         s2 += a2;
       }
-      const double v = vol[i];
+      const double v = Uniform ? m.uniform_volume : vol[i];
       const double dtau = std::min(1.0 / (lam * inv_cfl / v + s2 * inv_vnn_re / (v * v)), dt_clip);
       out[i] = fl[i] != 0.0 ? dtau / v : 0.0;
     }
@@ -63,10 +65,12 @@ void local_pseudo_time_step_rows(const Metrics& m, const NodeFlags& flags, const
 // keep the 0 they were made with: no loop reads them).
 void local_pseudo_time_step(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
                             double dt_clip, Field& dtv) {
-  if (m.rectilinear)
-    local_pseudo_time_step_rows<true>(m, flags, prm, q, dt_clip, dtv);
-  else
-    local_pseudo_time_step_rows<false>(m, flags, prm, q, dt_clip, dtv);
+  switch (metric_kind(m)) {
+    case MetricKind::uniform: return local_pseudo_time_step_rows<MetricKind::uniform>(m, flags, prm, q, dt_clip, dtv);
+    case MetricKind::rectilinear:
+      return local_pseudo_time_step_rows<MetricKind::rectilinear>(m, flags, prm, q, dt_clip, dtv);
+    case MetricKind::general: return local_pseudo_time_step_rows<MetricKind::general>(m, flags, prm, q, dt_clip, dtv);
+  }
 }
 
 double residual_smoothing_epsilon(const FluidParams& prm) {

@@ -14,17 +14,6 @@
 
 namespace hibmpm {
 
-Box interior_box(const Grid& g) {
-  Box b = g.owned();
-  for (int d = 0; d < 3; ++d) {
-    if (g.periodic(d)) continue;
-    b.lo[d] = std::max(b.lo[d], 1);
-    b.hi[d] = std::min(b.hi[d], g.n()[d] - 1);
-    if (b.hi[d] < b.lo[d]) b.hi[d] = b.lo[d];
-  }
-  return b;
-}
-
 namespace {
 
 // Read-only inputs of the face-flux kernel.
@@ -35,17 +24,20 @@ struct FluxInputs {
   const double* q[4];  // p, u, v, w
   std::ptrdiff_t stride[3];
   double beta, inv_re, e4c, e4m, e2;
+  const Metrics* metrics;  // its uniform_* constants when MetricKind::uniform
 };
 
 // Face fluxes of n consecutive faces of direction L whose lower nodes start at
-// offset o0 (i contiguous), written to f[c][0..n). Rect: the grid is
-// rectilinear (Metrics::rectilinear), so S^l = S^l_l e_l and g^{rl} = 0 for
-// r != l: the same fluxes with the vanishing terms left out. Open: every face
+// offset o0 (i contiguous), written to f[c][0..n). Rect (MetricKind rectilinear or
+// uniform): S^l = S^l_l e_l and g^{rl} = 0 for r != l, the same fluxes with the
+// vanishing terms left out; Uniform: S^l_l and g^{ll}/J constants. Open: every face
 // has closure code 0 (the full third difference, second difference on), so the
 // stencil rows are constants and no per-face lookup is needed.
-template <int L, bool Rect, bool Open>
+template <int L, MetricKind K, bool Open>
 void face_run(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* const closure[5]) {
   constexpr int A = (L + 1) % 3, B = (L + 2) % 3;
+  constexpr bool Rect = K != MetricKind::general, Uniform = K == MetricKind::uniform;
+  const double sl_c = in.metrics->uniform_area[L], gl_c = in.metrics->uniform_g[L];
   const std::ptrdiff_t s = in.stride[L], sa = in.stride[A], sb = in.stride[B];
   const double* __restrict P = in.q[0] + o0;
   const double* __restrict X0 = in.q[1] + o0;
@@ -90,9 +82,10 @@ void face_run(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4]
     const double pm = 0.5 * (P[i] + P[i1]);
     const double vm0 = 0.5 * (X0[i] + X0[i1]), vm1 = 0.5 * (X1[i] + X1[i1]), vm2 = 0.5 * (X2[i] + X2[i1]);
     double uf, s2;
+    const double sl = Uniform ? sl_c : Sl[i];
     if constexpr (Rect) {
-      uf = Sl[i] * (L == 0 ? vm0 : L == 1 ? vm1 : vm2);
-      s2 = Sl[i] * Sl[i];
+      uf = sl * (L == 0 ? vm0 : L == 1 ? vm1 : vm2);
+      s2 = sl * sl;
     } else {
       uf = S0[i] * vm0 + S1[i] * vm1 + S2[i] * vm2;
       s2 = S0[i] * S0[i] + S1[i] * S1[i] + S2[i] * S2[i];
@@ -108,7 +101,7 @@ void face_run(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4]
     };
     // NUMERICS §1.4: (g^{rl}/J) dv/dxi^r at the face, cross derivatives over 4 nodes
     auto viscous = [&](const double* Y) {
-      double d = Gl[i] * (Y[i1] - Y[i]);
+      double d = (Uniform ? gl_c : Gl[i]) * (Y[i1] - Y[i]);
       if constexpr (!Rect) {
         d += Ga[i] * 0.25 * (Y[i + sa] + Y[i1 + sa] - Y[i - sa] - Y[i1 - sa]);
         d += Gb[i] * 0.25 * (Y[i + sb] + Y[i1 + sb] - Y[i - sb] - Y[i1 - sb]);
@@ -124,7 +117,7 @@ void face_run(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4]
     fp[i] = beta * uf + e4c * lam * delta3(P) - d2 * (P[i1] - P[i]);
     double fx = momentum(X0, vm0), fy = momentum(X1, vm1), fz = momentum(X2, vm2);
     if constexpr (Rect) {
-      (L == 0 ? fx : L == 1 ? fy : fz) += pm * Sl[i];
+      (L == 0 ? fx : L == 1 ? fy : fz) += pm * sl;
     } else {
       fx += pm * S0[i];
       fy += pm * S1[i];
@@ -138,7 +131,7 @@ void face_run(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4]
 
 // face_run over the n faces from o0, split into the runs of open faces (code 0, most of
 // them) and the runs of closed ones next to walls and bodies.
-template <int L, bool Rect>
+template <int L, MetricKind K>
 void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f[4], double* const closure[5]) {
   const std::uint8_t* code = in.code[L] + o0;
   for (int i = 0; i < n;) {
@@ -147,9 +140,9 @@ void face_fluxes(const FluxInputs& in, std::ptrdiff_t o0, int n, double* const f
     while (end < n && (code[end] == 0) == open) ++end;
     double* const run[4] = {f[0] + i, f[1] + i, f[2] + i, f[3] + i};
     if (open)
-      face_run<L, Rect, true>(in, o0 + i, end - i, run, closure);
+      face_run<L, K, true>(in, o0 + i, end - i, run, closure);
     else
-      face_run<L, Rect, false>(in, o0 + i, end - i, run, closure);
+      face_run<L, K, false>(in, o0 + i, end - i, run, closure);
     i = end;
   }
 }
@@ -184,7 +177,7 @@ struct FluxWorkspace {
   }
 };
 
-template <bool Rect>
+template <MetricKind K>
 void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, int k_first, int k_end,
                              const double* fluid, const double* vol, const double force[3], const ResidualSources& src,
                              FlowState& r) {
@@ -196,19 +189,19 @@ void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, 
   double* R[4] = {r.p.data(), r.u.data(), r.v.data(), r.w.data()};
   for (int j = 0; j < n1; ++j) {
     double* row[4] = {zlo[0] + j * n0, zlo[1] + j * n0, zlo[2] + j * n0, zlo[3] + j * n0};
-    face_fluxes<2, Rect>(in, g.offset(b.lo[0], b.lo[1] + j, k_first - 1), n0, row, w.closure);
+    face_fluxes<2, K>(in, g.offset(b.lo[0], b.lo[1] + j, k_first - 1), n0, row, w.closure);
   }
   for (int k = k_first; k < k_end; ++k) {
     double* ylo[4] = {w.y[0][0], w.y[0][1], w.y[0][2], w.y[0][3]};
     double* yhi[4] = {w.y[1][0], w.y[1][1], w.y[1][2], w.y[1][3]};
-    face_fluxes<1, Rect>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo, w.closure);
+    face_fluxes<1, K>(in, g.offset(b.lo[0], b.lo[1] - 1, k), n0, ylo, w.closure);
     for (int j = b.lo[1]; j < b.hi[1]; ++j) {
       const std::ptrdiff_t o = g.offset(b.lo[0], j, k);
       const std::ptrdiff_t zr = std::ptrdiff_t(j - b.lo[1]) * n0;
       double* zrow_hi[4] = {zhi[0] + zr, zhi[1] + zr, zhi[2] + zr, zhi[3] + zr};
-      face_fluxes<0, Rect>(in, o - 1, n0 + 1, w.x, w.closure);
-      face_fluxes<1, Rect>(in, o, n0, yhi, w.closure);
-      face_fluxes<2, Rect>(in, o, n0, zrow_hi, w.closure);
+      face_fluxes<0, K>(in, o - 1, n0 + 1, w.x, w.closure);
+      face_fluxes<1, K>(in, o, n0, yhi, w.closure);
+      face_fluxes<2, K>(in, o, n0, zrow_hi, w.closure);
       for (int c = 0; c < 4; ++c) {
         const double* __restrict fx = w.x[c];
         const double* __restrict fyl = ylo[c];
@@ -220,6 +213,7 @@ void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, 
         // solid, boundary: R = 0). Absent terms read a row of zeros, which stays in L1.
         const double* __restrict fl = fluid + o;
         const double* __restrict v = vol + o;
+        const double vc = in.metrics->uniform_volume;
         const double fc = c == 0 ? 0.0 : force[c - 1];
         const double a0 = c == 0 ? 0.0 : src.a0;
         const double* __restrict x = c > 0 && src.x ? (*src.x)[c].data() + o : w.zeros;
@@ -227,7 +221,8 @@ void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, 
 #pragma omp simd
         for (int i = 0; i < n0; ++i) {
           const double sum = (fx[i + 1] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
-          rc[i] = fl[i] != 0.0 ? ((sum - v[i] * fc) + v[i] * (a0 * x[i])) + s[i] : 0.0;
+          const double vi = K == MetricKind::uniform ? vc : v[i];
+          rc[i] = fl[i] != 0.0 ? ((sum - vi * fc) + vi * (a0 * x[i])) + s[i] : 0.0;
         }
       }
       std::swap(ylo, yhi);
@@ -236,14 +231,14 @@ void fused_flux_sums_of_slab(const Grid& g, const FluxInputs& in, const Box& b, 
   }
 }
 
-template <bool Rect>
+template <MetricKind K>
 void fused_flux_sums(const Grid& g, const FluxInputs& in, const double* fluid, const double* vol, const double force[3],
                      const ResidualSources& src, FlowState& r) {
   const Box b = interior_box(g);
   // Each thread's slab of planes starts with the z-faces below its first plane: one plane of
   // faces evaluated twice per thread boundary.
   for_plane_slabs(b, [&](int k_first, int k_end) {
-    fused_flux_sums_of_slab<Rect>(g, in, b, k_first, k_end, fluid, vol, force, src, r);
+    fused_flux_sums_of_slab<K>(g, in, b, k_first, k_end, fluid, vol, force, src, r);
   });
 }
 
@@ -288,6 +283,7 @@ FluxInputs flux_inputs(const Metrics& m, const DissipationClosure& closure, cons
   in.e4c = prm.eps4_continuity;
   in.e4m = prm.eps4_momentum;
   in.e2 = prm.eps2;
+  in.metrics = &m;
   return in;
 }
 
@@ -297,19 +293,25 @@ void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidP
   const FluxInputs in = flux_inputs(m, closure, prm, q);
   zero_boundary_nodes(g, r);
   const double* vol = m.volume.data();
-  if (m.rectilinear)
-    fused_flux_sums<true>(g, in, fluid, vol, prm.body_force.data(), sources, r);
-  else
-    fused_flux_sums<false>(g, in, fluid, vol, prm.body_force.data(), sources, r);
+  switch (metric_kind(m)) {
+    case MetricKind::uniform:
+      return fused_flux_sums<MetricKind::uniform>(g, in, fluid, vol, prm.body_force.data(), sources, r);
+    case MetricKind::rectilinear:
+      return fused_flux_sums<MetricKind::rectilinear>(g, in, fluid, vol, prm.body_force.data(), sources, r);
+    case MetricKind::general:
+      return fused_flux_sums<MetricKind::general>(g, in, fluid, vol, prm.body_force.data(), sources, r);
+  }
 }
 
+// Any face, the domain's boundary faces too, which Metrics::uniform does not cover: the
+// rectilinear kernel at most.
 template <int L>
 void one_face_flux(const FluxInputs& in, bool rectilinear, std::ptrdiff_t o, double* const f[4],
                    double* const closure[5]) {
   if (rectilinear)
-    face_fluxes<L, true>(in, o, 1, f, closure);
+    face_fluxes<L, MetricKind::rectilinear>(in, o, 1, f, closure);
   else
-    face_fluxes<L, false>(in, o, 1, f, closure);
+    face_fluxes<L, MetricKind::general>(in, o, 1, f, closure);
 }
 
 }  // namespace

@@ -18,10 +18,6 @@ struct Metrics;
 class NodeFlags;
 struct DissipationClosure;
 
-/// Nodes whose equations are solved on this rank: owned nodes without the
-/// first and last node of every non-periodic direction.
-Box interior_box(const Grid& grid);
-
 /// The terms of R* that are not fluxes, added at the fluid nodes in the same pass as the fluxes:
 /// the momentum's V a0 X of the BDF2 physical-time term (NUMERICS §1.6.1) and a source S that does
 /// not depend on Q (the BDF history V (a1 Q^n + a2 Q^{n-1}), or a coarse level's FAS forcing),

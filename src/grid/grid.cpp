@@ -170,4 +170,15 @@ std::array<std::vector<int>, 3> Grid::ownership() const {
   return out;
 }
 
+Box interior_box(const Grid& g) {
+  Box b = g.owned();
+  for (int d = 0; d < 3; ++d) {
+    if (g.periodic(d)) continue;
+    b.lo[d] = std::max(b.lo[d], 1);
+    b.hi[d] = std::min(b.hi[d], g.n()[d] - 1);
+    if (b.hi[d] < b.lo[d]) b.hi[d] = b.lo[d];
+  }
+  return b;
+}
+
 }  // namespace hibmpm

@@ -87,6 +87,10 @@ class Grid {
   std::array<std::unique_ptr<Field>, 3> coords_;
 };
 
+/// Nodes whose equations are solved on this rank: owned nodes without the
+/// first and last node of every non-periodic direction.
+Box interior_box(const Grid& grid);
+
 }  // namespace hibmpm
 
 namespace hibmpm {

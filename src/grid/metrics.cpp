@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace hibmpm {
 
@@ -72,6 +74,41 @@ bool faces_are_axis_normal(const Grid& g, const std::array<std::array<Field, 3>,
   return ok != 0;
 }
 
+// The faces and nodes the flux kernels read: those of the interior nodes, and along l also the
+// face below the first of them.
+Box kernel_box(const Grid& g, int l) {
+  Box b = interior_box(g);
+  if (l >= 0) b.lo[l] -= 1;
+  return b;
+}
+
+// Metrics::uniform. The constants are the global largest values, the same on any rank count.
+bool faces_are_uniform(const Grid& g, Metrics& m) {
+  constexpr double tol = 1e-12;
+  // Per direction l: largest and -smallest S^l_l and g^{ll}/J; then the volume's (index 3).
+  std::array<double, 16> ext;
+  ext.fill(-std::numeric_limits<double>::infinity());
+  const auto take = [&](int slot, double x) {
+    ext[slot] = std::max(ext[slot], x);
+    ext[slot + 1] = std::max(ext[slot + 1], -x);
+  };
+  for (int l = 0; l < 3; ++l)
+    for_each(kernel_box(g, l), [&](int i, int j, int k) {
+      take(4 * l, m.face_area[l][l](i, j, k));
+      take(4 * l + 2, m.face_g[l][l](i, j, k));
+    });
+  for_each(kernel_box(g, -1), [&](int i, int j, int k) { take(12, m.volume(i, j, k)); });
+  MPI_Allreduce(MPI_IN_PLACE, ext.data(), int(ext.size()), MPI_DOUBLE, MPI_MAX, g.comm());
+  const auto constant = [&](int slot, double& value) {
+    const double hi = ext[slot], lo = -ext[slot + 1];
+    value = hi;
+    return std::isfinite(hi) && std::isfinite(lo) && hi - lo <= tol * std::fabs(hi);
+  };
+  bool ok = constant(12, m.uniform_volume);
+  for (int l = 0; l < 3; ++l) ok = constant(4 * l, m.uniform_area[l]) && constant(4 * l + 2, m.uniform_g[l]) && ok;
+  return ok;
+}
+
 }  // namespace
 
 Metrics::Metrics(const Grid& g)
@@ -130,6 +167,7 @@ Metrics::Metrics(const Grid& g)
     });
   }
   rectilinear = faces_are_axis_normal(g, face_area, face_g);
+  uniform = rectilinear && faces_are_uniform(g, *this);
 }
 
 double Metrics::gcl_defect() const {

@@ -30,10 +30,26 @@ struct Metrics {
   /// Cartesian grids, the paper's cases. The flux kernels then skip the
   /// transverse area components and the cross derivatives of the viscous flux.
   bool rectilinear = false;
+  /// True on every rank when the grid is also uniform where the flux kernels look: every face
+  /// of a node off the boundary of a non-periodic direction has the same S^l_l and g^{ll}/J per
+  /// direction, and every such node the same volume, to 1e-12 relative (a uniform Cartesian
+  /// grid: the ten Cate box at the paper's resolution). The kernels then read these constants
+  /// instead of six metric fields and the volume, a third of the memory traffic of a residual.
+  bool uniform = false;
+  std::array<double, 3> uniform_area{};  // S^l_l
+  std::array<double, 3> uniform_g{};     // g^{ll}/J
+  double uniform_volume = 0.0;
 
   /// Largest |sum of the six outward face vectors| / (sum of their magnitudes)
   /// over owned nodes (all ranks): the discrete GCL defect, round-off sized.
   double gcl_defect() const;
 };
+
+/// The specialisation of the metric terms a flux kernel is compiled for (Metrics::rectilinear,
+/// Metrics::uniform).
+enum class MetricKind { general, rectilinear, uniform };
+inline MetricKind metric_kind(const Metrics& m) {
+  return m.uniform ? MetricKind::uniform : m.rectilinear ? MetricKind::rectilinear : MetricKind::general;
+}
 
 }  // namespace hibmpm

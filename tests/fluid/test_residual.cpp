@@ -49,6 +49,39 @@ TEST(Residual, RectilinearKernelGivesTheGeneralKernelsResidualOnAStretchedGrid) 
   EXPECT_LT(diff, 1e-13 * size);
 }
 
+// Metrics::uniform: the kernels that read the constant face areas, metric terms and volumes give
+// the rectilinear kernels' residual, and the same physical step (the BDF term, the local pseudo
+// step and the multigrid levels included), on a uniform grid.
+TEST(Residual, UniformKernelGivesTheRectilinearKernelsResidualAndStep) {
+  FluidParams p = verification::lid_cavity_params(400.0);
+  p.multigrid_levels = 2;
+  auto cu = verification::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+  auto cr = verification::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+  ASSERT_TRUE(cu.metrics->uniform);
+  cr.metrics->uniform = false;  // the finest level's: the coarse ones stay uniform in both
+  FlowState ru(*cu.grid, "ru_"), rr(*cr.grid, "rr_");
+  for (auto* c : {&cu, &cr}) {
+    test::set_initial(*c, [](const Vec3& x) {
+      return std::array<double, 4>{std::cos(3 * x[0]) * x[1], std::sin(2 * x[1]) * x[2], x[0] * (1 - x[0]) * x[2],
+                                   std::sin(5 * x[2]) * x[0]};
+    });
+    c->solver->compute_residual(c == &cu ? ru : rr);
+    c->solver->initialize();
+    for (int n = 0; n < 2; ++n) c->solver->step(0.05);
+  }
+  const FlowState &qu = cu.solver->state(), &qr = cr.solver->state();
+  const auto [rdiff, rsize] = max_difference(*cu.grid, ru, rr);
+  const auto [qdiff, qsize] = max_difference(*cu.grid, qu, qr);
+  if (test::root())
+    std::printf(
+        "[ residual ] uniform vs rectilinear kernel: max |dR| %.2e of %.2e, after 2 steps max |dQ| %.2e of %.2e\n",
+        rdiff, rsize, qdiff, qsize);
+  EXPECT_GT(rsize, 1e-3);
+  EXPECT_LT(rdiff, 1e-13 * rsize);
+  EXPECT_GT(qsize, 1e-2);
+  EXPECT_LT(qdiff, 1e-10 * qsize);
+}
+
 TEST(Residual, GridsWithObliqueFacesUseTheGeneralKernel) {
   GridRecipe r = cartesian_grid({10, 10, 10}, Vec3(0, 0, 0), Vec3(1, 1, 1), {true, true, true});
   const Grid straight(PETSC_COMM_WORLD, r.layout, r.map);

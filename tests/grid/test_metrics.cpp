@@ -74,6 +74,31 @@ TEST(Metrics, UniformCartesianGridGivesCellSizes) {
       }
     }
   });
+  // The constants the uniform kernels read instead of the fields.
+  ASSERT_TRUE(m.uniform);
+  EXPECT_NEAR(m.uniform_volume, h.prod(), tol * h.prod());
+  for (int l = 0; l < 3; ++l) {
+    EXPECT_NEAR(m.uniform_area[l], area[l], tol * area[l]);
+    EXPECT_NEAR(m.uniform_g[l], area[l] / h[l], tol * area[l] / h[l]);
+  }
+}
+
+// Stretching one direction leaves the grid rectilinear but not uniform, in that direction's faces
+// or volumes alone as much as in all.
+TEST(Metrics, StretchedGridIsRectilinearButNotUniform) {
+  GridRecipe r = cartesian_grid({9, 8, 7}, Vec3(0, 0, 0), Vec3(1, 1, 1), {false, true, false});
+  const Grid even(PETSC_COMM_WORLD, r.layout, r.map);
+  EXPECT_TRUE(Metrics(even).uniform);
+  const auto base = r.map;
+  r.map = [=](int i, int j, int k) {
+    Vec3 x = base(i, j, k);
+    x[2] = x[2] * x[2];  // cells grow along z
+    return x;
+  };
+  const Grid stretched(PETSC_COMM_WORLD, r.layout, r.map);
+  const Metrics m(stretched);
+  EXPECT_TRUE(m.rectilinear);
+  EXPECT_FALSE(m.uniform);
 }
 
 TEST(Metrics, PerturbedGridConservesUniformFlow) {
