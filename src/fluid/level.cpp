@@ -122,6 +122,7 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
         steps.resize(2 * std::size_t(n));
         double* __restrict sp = steps.data();
         double* __restrict sm = sp + n;
+#pragma omp simd
         for (int i = 0; i < n; ++i) {
           sp[i] = alpha * dt[i];
           sm[i] = sp[i] / (1.0 + sp[i] * v[i] * a0);
