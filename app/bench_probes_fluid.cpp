@@ -26,13 +26,14 @@ namespace {
 
 // Per node of one residual evaluation, counted from src/fluid/residual.cpp (a square root
 // and a compare count as one flop, selects as none). Memory: read Q (4 doubles), the face
-// metrics of three faces (rectilinear: S^l_l and g^{ll}, 6; general: S^l and g^{rl}, 18),
-// the volume (1), write R (4), plus the closure and flag bytes (4).
+// metrics of three faces (rectilinear: S^l_l and g^{ll}, 6; general: S^l and g^{rl}, 18;
+// uniform: none), the volume (1; uniform: none), write R (4), plus the closure and flag bytes (4).
 struct KernelCost {
   double flops, bytes;
 };
 constexpr KernelCost kRectilinearCost{3 * 85.0 + 26.0, (4 + 6 + 1 + 4) * 8.0 + 4.0};
 constexpr KernelCost kGeneralCost{3 * 133.0 + 26.0, (4 + 18 + 1 + 4) * 8.0 + 4.0};
+constexpr KernelCost kUniformCost{kRectilinearCost.flops, (4 + 4) * 8.0 + 4.0};
 
 // STREAM triad a = b + s c over arrays far larger than the caches, bytes per
 // second summed over the ranks (every rank runs it at once, as the solver does).
@@ -84,16 +85,18 @@ double roofline_fraction(double updates_per_s, const KernelCost& k, double peak,
 const bool residual_probe = register_bench(
     {"residual",
      "one flow residual evaluation on the 64^3 lid-driven cube (Re = 1000, JST in all equations), with the "
-     "rectilinear kernel the grid selects and with the general curvilinear one",
+     "rectilinear kernel the grid selects and with the general curvilinear one; and on the uniform 64^3 cube with "
+     "the uniform kernel",
      [](MPI_Comm comm) {
        const int n = 64;
        const FluidParams p = verification::lid_cavity_params(1000.0);
        verification::FlowCase c = verification::make_lid_cavity(comm, n, p, 1.5);
        // A non-trivial state, so that no branch or value is special.
-       verification::set_initial(c, [](const Vec3& x) {
+       const auto initial = [](const Vec3& x) {
          return std::array<double, 4>{std::cos(3 * x[0]) * x[1], std::sin(2 * x[1]) * x[2], x[0] * (1 - x[0]) * x[2],
                                       std::sin(5 * x[2]) * x[0]};
-       });
+       };
+       verification::set_initial(c, initial);
        FlowState r(*c.grid, "bench_R_");
        // One thread: the triad and the flop probes measure one core.
        const ScopedThreadCount one_core(1);
@@ -103,6 +106,10 @@ const bool residual_probe = register_bench(
        c.metrics->rectilinear = false;
        const double general = nodes / median_seconds(comm, 15, [&] { c.solver->compute_residual(r); });
        c.metrics->rectilinear = true;
+       verification::FlowCase cu = verification::make_lid_cavity(comm, n, p);
+       verification::set_initial(cu, initial);
+       FlowState ru(*cu.grid, "bench_R_uniform_");
+       const double uniform = nodes / median_seconds(comm, 15, [&] { cu.solver->compute_residual(ru); });
        const double triad = stream_triad_bytes_per_s(comm);
        const double peak = peak_flops_per_s(comm);
        return BenchNumbers{
@@ -114,6 +121,8 @@ const bool residual_probe = register_bench(
            {"residual_roofline_fraction", roofline_fraction(rect, kRectilinearCost, peak, triad)},
            {"residual_general_cell_updates_per_s", general},
            {"residual_general_roofline_fraction", roofline_fraction(general, kGeneralCost, peak, triad)},
+           {"residual_uniform_cell_updates_per_s", uniform},
+           {"residual_uniform_roofline_fraction", roofline_fraction(uniform, kUniformCost, peak, triad)},
            {"stream_triad_bytes_per_s", triad},
            {"peak_flops_per_s", peak},
            {"residual_grid_nodes", nodes}};
