@@ -98,9 +98,10 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
   const Box& ob = g.owned();
   // NUMERICS §1.6.4 local pseudo step (frozen over the four stages)
   local_pseudo_time_step(*metrics_, flags, prm, q, dt_clip, dtv_);
-  q0_.copy_from(q);
   for (int stage = 0; stage < 4; ++stage) {
-    residual(prm, pb, true, r);
+    // The stage start Q^(0) is q itself at the first stage, whose update loop then stores it
+    // in q0_ (no pass of its own for the copy); q0_ is read at owned fluid nodes only.
+    residual(prm, pb, stage > 0, r);
     if (stage == 0 && check && check(r)) return false;
     smooth_residual(flags, eps_irs, prm.irs_sweeps, r, rhs_, old_);  // NUMERICS §1.6.5
     // NUMERICS §1.6.2 RK stage, §1.6.3 point-implicit BDF term:
@@ -129,7 +130,7 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
         }
         for (int c = 0; c < 4; ++c) {
           double* __restrict x = q[c].data() + o;
-          const double* __restrict x0 = q0_[c].data() + o;
+          double* __restrict x0 = q0_[c].data() + o;
           const double* __restrict rc = r[c].data() + o;
           const double* __restrict sc = c == 0 ? sp : sm;
           // The update test covers the velocity. The pressure's update, alpha dtau beta div v, is
@@ -144,6 +145,13 @@ bool FluidLevel::runge_kutta_iteration(const FluidParams& prm, const BoundaryCon
               row_upd = std::max(row_upd, std::fabs(d));
             }
             plane_upd = std::max(plane_upd, row_upd);
+          } else if (stage == 0) {
+#pragma omp simd
+            for (int i = 0; i < n; ++i) {
+              const double start = x[i];
+              x0[i] = start;
+              x[i] = fl[i] != 0.0 ? start - sc[i] * rc[i] : start;
+            }
           } else {
 #pragma omp simd
             for (int i = 0; i < n; ++i) x[i] = fl[i] != 0.0 ? x0[i] - sc[i] * rc[i] : x[i];
