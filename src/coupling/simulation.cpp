@@ -539,7 +539,7 @@ class Run {
       const Int3 rg = grid_->rank_grid();
       grid["rank_grid"] = Json::Array{rg[0], rg[1], rg[2]};
       // Which specialisation of the flux kernels ran (Metrics::rectilinear, Metrics::uniform).
-      grid["metric_kernel"] = metrics_->uniform ? "uniform" : metrics_->rectilinear ? "rectilinear" : "general";
+      grid["metric_kernel"] = metric_kind_name(metric_kind(*metrics_));
       s["grid"] = grid;
       s["ranks"] = mpi_size(comm_);
       s["threads_per_rank"] = omp_get_max_threads();

@@ -65,12 +65,8 @@ void local_pseudo_time_step_rows(const Metrics& m, const NodeFlags& flags, const
 // keep the 0 they were made with: no loop reads them).
 void local_pseudo_time_step(const Metrics& m, const NodeFlags& flags, const FluidParams& prm, const FlowState& q,
                             double dt_clip, Field& dtv) {
-  switch (metric_kind(m)) {
-    case MetricKind::uniform: return local_pseudo_time_step_rows<MetricKind::uniform>(m, flags, prm, q, dt_clip, dtv);
-    case MetricKind::rectilinear:
-      return local_pseudo_time_step_rows<MetricKind::rectilinear>(m, flags, prm, q, dt_clip, dtv);
-    case MetricKind::general: return local_pseudo_time_step_rows<MetricKind::general>(m, flags, prm, q, dt_clip, dtv);
-  }
+  with_metric_kind(
+      m, [&](auto kind) { local_pseudo_time_step_rows<decltype(kind)::value>(m, flags, prm, q, dt_clip, dtv); });
 }
 
 double residual_smoothing_epsilon(const FluidParams& prm) {

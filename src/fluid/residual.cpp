@@ -293,14 +293,9 @@ void flux_sums(const Metrics& m, const DissipationClosure& closure, const FluidP
   const FluxInputs in = flux_inputs(m, closure, prm, q);
   zero_boundary_nodes(g, r);
   const double* vol = m.volume.data();
-  switch (metric_kind(m)) {
-    case MetricKind::uniform:
-      return fused_flux_sums<MetricKind::uniform>(g, in, fluid, vol, prm.body_force.data(), sources, r);
-    case MetricKind::rectilinear:
-      return fused_flux_sums<MetricKind::rectilinear>(g, in, fluid, vol, prm.body_force.data(), sources, r);
-    case MetricKind::general:
-      return fused_flux_sums<MetricKind::general>(g, in, fluid, vol, prm.body_force.data(), sources, r);
-  }
+  with_metric_kind(m, [&](auto kind) {
+    fused_flux_sums<decltype(kind)::value>(g, in, fluid, vol, prm.body_force.data(), sources, r);
+  });
 }
 
 // Any face, the domain's boundary faces too, which Metrics::uniform does not cover: the

@@ -9,6 +9,7 @@
 // round-off (geometric conservation law). The face of direction l at
 // p + 1/2 e_l is stored at index p.
 #include <array>
+#include <type_traits>
 
 #include "grid/grid.hpp"
 
@@ -50,6 +51,19 @@ struct Metrics {
 enum class MetricKind { general, rectilinear, uniform };
 inline MetricKind metric_kind(const Metrics& m) {
   return m.uniform ? MetricKind::uniform : m.rectilinear ? MetricKind::rectilinear : MetricKind::general;
+}
+inline const char* metric_kind_name(MetricKind k) {
+  return k == MetricKind::uniform ? "uniform" : k == MetricKind::rectilinear ? "rectilinear" : "general";
+}
+/// f(std::integral_constant<MetricKind, K>{}) for the kind K of m: the one dispatch of every
+/// kernel compiled per kind.
+template <class F>
+void with_metric_kind(const Metrics& m, F&& f) {
+  switch (metric_kind(m)) {
+    case MetricKind::uniform: return f(std::integral_constant<MetricKind, MetricKind::uniform>{});
+    case MetricKind::rectilinear: return f(std::integral_constant<MetricKind, MetricKind::rectilinear>{});
+    case MetricKind::general: return f(std::integral_constant<MetricKind, MetricKind::general>{});
+  }
 }
 
 }  // namespace hibmpm
