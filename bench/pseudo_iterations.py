@@ -2,7 +2,7 @@
 """Pseudo-iterations and wall time per physical step of the dual time stepping.
 
 usage: bench/pseudo_iterations.py [--ranks N] [--steps S (10)] [--grids N,N,...] [--out DIR] [--single-grid]
-                                  [--tgv-results JSON | --no-tgv]
+                                  [--coarsest-iterations K (20)] [--tgv-results JSON | --no-tgv]
 
 Runs, with build/bin/hibmpm, S physical steps of the lid-driven cube at
 Re = 1000 (cases/cavity_re1000.toml made unsteady, dt = h on the lid speed,
@@ -12,7 +12,10 @@ multigrid divides), and of the 64^3 Taylor-Green vortex at Re = 1600
 (dt = 0.05, through its validation case, always with multigrid), and prints one
 markdown row per run and a JSON object as the last line. The first step (a
 BDF1 start from rest) is left out of the means; a second mean starts at step 5,
-after the impulsive start.
+after the impulsive start. The coarsest multigrid level takes K pseudo iterations a
+visit (solver.multigrid_coarsest_iterations): with beta fixed and dt = h, dt sqrt(beta)
+falls far below the coarsest spacing on the finer grids, and one iteration there leaves
+the smooth pressure modes to the cycles (docs/performance.md).
 """
 import argparse
 import csv
@@ -49,12 +52,15 @@ def main():
     ap.add_argument("--out", default="out/bench_pseudo_iterations")
     ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
     ap.add_argument("--grids", default="49,97,193", help="node counts per direction, comma-separated")
+    ap.add_argument("--coarsest-iterations", type=int, default=20,
+                    help="solver.multigrid_coarsest_iterations (1: one iteration a visit, as every level)")
     ap.add_argument("--tgv-results", help="results.json of an earlier `hibmpm validate tgv_re1600 --full` to reuse")
     ap.add_argument("--no-tgv", action="store_true", help="the cavity runs only")
     a = ap.parse_args()
     levels = "1" if a.single_grid else "6"
     common = ["time.steady=false", f"time.max_steps={a.steps}", "time.end=1000", "solver.rel_tol=1e-3",
               "solver.div_tol=1e-4", "solver.max_pseudo_iterations=500", f"solver.multigrid_levels={levels}",
+              f"solver.multigrid_coarsest_iterations={a.coarsest_iterations}",
               "output.field_every=0", "output.checkpoint_every=0"]
     results = {}
     print("| case | grid | dt | pseudo iterations per step (steps 2-S) | the same, steps 5-S | per step | "
@@ -74,7 +80,8 @@ def main():
               f"{wall:.2f} |", flush=True)
     if not a.no_tgv:
         results["tgv_64"] = taylor_green(a)
-    print(json.dumps({"ranks": a.ranks, "multigrid_levels": int(levels), "runs": results}))
+    print(json.dumps({"ranks": a.ranks, "multigrid_levels": int(levels),
+                      "multigrid_coarsest_iterations": a.coarsest_iterations, "runs": results}))
 
 
 def taylor_green(a):

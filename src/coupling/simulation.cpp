@@ -79,6 +79,8 @@ FluidParams solver_params(const CaseConfig& c, const Scaling& s) {
   p.multigrid_levels = c.solver.multigrid_levels;
   p.multigrid_cycle = c.solver.multigrid_cycle == "w" ? 2 : 1;
   p.multigrid_freeze_gaps = c.solver.multigrid_freeze_gaps;
+  p.multigrid_coarsest_iterations = c.solver.multigrid_coarsest_iterations;
+  p.multigrid_coarsest_cfl = c.solver.multigrid_coarsest_cfl;
   p.max_pseudo_iterations = c.solver.max_pseudo_iterations;
   p.tol_divergence = c.solver.div_tol;
   p.tol_residual_rel = c.solver.rel_tol;

@@ -263,10 +263,19 @@ void Multigrid::visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, 
       for (std::size_t o = b; o < e; ++o) f[o] = kind[o] == std::uint8_t(NodeKind::fluid) ? f[o] - r[o] : 0.0;
     });
   }
-  const int visits = (l + 1 < coarse_.size()) ? cycle_index : 1;
-  for (int v = 0; v < visits; ++v) {
-    lv.runge_kutta_iteration(prm, bcs, pb, nullptr, nullptr);
-    if (l + 1 < coarse_.size()) visit(l + 1, lv, prm, bcs, pb, cycle_index);
+  if (l + 1 < coarse_.size()) {
+    for (int v = 0; v < cycle_index; ++v) {
+      lv.runge_kutta_iteration(prm, bcs, pb, nullptr, nullptr);
+      visit(l + 1, lv, prm, bcs, pb, cycle_index);
+    }
+  } else {
+    // The coarsest level carries the smoothest pressure modes; with dt much shorter than its
+    // cells' acoustic time they relax like a diffusion at a step ~ dt/h_coarse, which one
+    // iteration a visit leaves unsolved on fine grids (docs/performance.md).
+    FluidParams coarsest = prm;
+    if (prm.multigrid_coarsest_iterations > 1) coarsest.cfl = std::min(prm.cfl, prm.multigrid_coarsest_cfl);
+    for (int it = 0; it < prm.multigrid_coarsest_iterations; ++it)
+      lv.runge_kutta_iteration(coarsest, bcs, pb, nullptr, nullptr);
   }
   FlowState& dq = *c.correction;
   for (int comp = 0; comp < 4; ++comp) {

@@ -424,6 +424,8 @@ CaseConfig build_case_config(const CaseFile& f) {
   s.multigrid_levels = int(f.integer("solver.multigrid_levels"));
   s.multigrid_cycle = f.string("solver.multigrid_cycle");
   s.multigrid_freeze_gaps = f.boolean("solver.multigrid_freeze_gaps");
+  s.multigrid_coarsest_iterations = int(f.integer("solver.multigrid_coarsest_iterations"));
+  s.multigrid_coarsest_cfl = f.number("solver.multigrid_coarsest_cfl");
   s.max_pseudo_iterations = int(f.integer("solver.max_pseudo_iterations"));
   s.rel_tol = f.number("solver.rel_tol");
   s.abs_tol = f.number("solver.abs_tol");

@@ -182,6 +182,18 @@ std::vector<KeySpec> build_keys() {
                   "are fixed, a body's node on at least one side: a gap one coarse cell wide, as under a "
                   "sphere settling onto a wall, where the coarse correction barely couples to the flow and "
                   "stalled the fluid solves (docs/performance.md)."));
+  k.push_back(at_least(key("solver.multigrid_coarsest_iterations", T::integer, "-", "1",
+                           "Pseudo iterations on the coarsest multigrid level per visit. In a dual-time step "
+                           "whose dt is much shorter than the coarsest cell's acoustic time the pressure "
+                           "relaxes there like a diffusion with a small step, and one iteration leaves the "
+                           "smooth pressure modes unsolved: the cycles per step then grow with the grid "
+                           "(docs/performance.md, \"Pseudo iterations per physical step\")."),
+                       1));
+  k.push_back(positive(key("solver.multigrid_coarsest_cfl", T::number, "-", "2.0",
+                           "Pseudo-time CFL of those iterations when there is more than one (at most "
+                           "`solver.cfl`): the coarse levels' second-difference dissipation is at the four "
+                           "stages' stability limit at 2.8, which one iteration a visit does not feel and "
+                           "repeated ones do.")));
   k.push_back(at_least(key("solver.max_pseudo_iterations", T::integer, "-", "200",
                            "Cap on pseudo iterations per physical step."),
                        1));

@@ -172,5 +172,43 @@ TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
   EXPECT_LT(d.max, 1e-8);
 }
 
+// A dual-time step much shorter than the coarsest cells' acoustic time (dt sqrt(beta) = h/8 on
+// a coarsest level of spacing 4h): the smooth pressure modes relax there like a diffusion with
+// a small step, and one coarsest iteration a cycle leaves them to the cycles. More iterations
+// there (at the lower CFL that repeated iterations need) take fewer cycles to the same steps
+// (1017 against 656 when written).
+TEST(MultigridCavity, CoarsestIterationsTakeFewerCyclesToTheSameSteps) {
+  auto run = [](int coarsest_iterations, int& cycles) {
+    FluidParams p = vf::lid_cavity_params(100.0);
+    p.beta = 1.0;
+    p.residual_smoothing = false;
+    p.cfl = 2.8;
+    p.multigrid_levels = 3;  // 17^3 -> 9^3 -> 5^3
+    p.multigrid_coarsest_iterations = coarsest_iterations;
+    p.max_pseudo_iterations = 2000;
+    p.tol_residual_rel = 1e-5;
+    p.tol_residual_abs = 0.0;
+    p.tol_divergence = 1e-5;
+    p.tol_update = 1e-9;
+    auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
+    cycles = 0;
+    for (int s = 0; s < 2; ++s) {
+      const StepReport r = c.solver->step(1.0 / 128.0);
+      EXPECT_TRUE(r.converged);
+      cycles += r.pseudo_iterations;
+    }
+    return vf::velocity_snapshot(c);
+  };
+  int one = 0, ten = 0;
+  const auto a = run(1, one), b = run(10, ten);
+  const vf::ErrorNorms d = vf::snapshot_difference(PETSC_COMM_WORLD, a, b);
+  if (test::root())
+    std::printf(
+        "[ multigrid ] 17^3, 2 steps dt = h/8: %d cycles with 1 coarsest iteration, %d with 10; max diff %.2e\n", one,
+        ten, d.max);
+  EXPECT_LT(d.max, 1e-5);
+  EXPECT_LT(ten, 0.8 * one);
+}
+
 }  // namespace
 }  // namespace hibmpm
