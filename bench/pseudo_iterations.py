@@ -2,7 +2,7 @@
 """Pseudo-iterations and wall time per physical step of the dual time stepping.
 
 usage: bench/pseudo_iterations.py [--ranks N] [--steps S (10)] [--grids N,N,...] [--out DIR] [--single-grid]
-                                  [--coarsest-iterations K (20)] [--tgv-results JSON | --no-tgv]
+                                  [--coarsest-iterations K (0: automatic)] [--tgv-results JSON | --no-tgv]
 
 Runs, with build/bin/hibmpm, S physical steps of the lid-driven cube at
 Re = 1000 (cases/cavity_re1000.toml made unsteady, dt = h on the lid speed,
@@ -52,8 +52,8 @@ def main():
     ap.add_argument("--out", default="out/bench_pseudo_iterations")
     ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
     ap.add_argument("--grids", default="49,97,193", help="node counts per direction, comma-separated")
-    ap.add_argument("--coarsest-iterations", type=int, default=20,
-                    help="solver.multigrid_coarsest_iterations (1: one iteration a visit, as every level)")
+    ap.add_argument("--coarsest-iterations", type=int, default=0,
+                    help="solver.multigrid_coarsest_iterations (0: chosen per step, the bench default; 1: one a visit, the solver default)")
     ap.add_argument("--tgv-results", help="results.json of an earlier `hibmpm validate tgv_re1600 --full` to reuse")
     ap.add_argument("--no-tgv", action="store_true", help="the cavity runs only")
     a = ap.parse_args()

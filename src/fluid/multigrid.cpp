@@ -1,6 +1,8 @@
 #include "fluid/multigrid.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "grid/grid.hpp"
 #include "grid/metrics.hpp"
@@ -69,6 +71,28 @@ Multigrid::Multigrid(const Grid& fine, const BoundaryConditions& bcs, int max_le
     finer = c->grid.get();
     coarse_.push_back(std::move(c));
   }
+  if (coarse_.empty()) return;
+  const Grid& cg = *coarse_.back()->grid;
+  const double* vol = coarse_.back()->metrics->volume.data();
+  double h = 0.0;
+  for_each(cg.owned(), [&](int i, int j, int k) { h = std::max(h, std::cbrt(vol[cg.offset(i, j, k)])); });
+  MPI_Allreduce(&h, &coarsest_spacing_, 1, MPI_DOUBLE, MPI_MAX, cg.comm());
+  for (int d = 0; d < 3; ++d) coarsest_cells_ = std::max(coarsest_cells_, cg.n()[d] - (cg.periodic(d) ? 0 : 1));
+}
+
+int auto_coarsest_iterations(double beta, double a0, double spacing, int cells, double cfl) {
+  constexpr double pi = std::numbers::pi;
+  if (a0 <= 0.0 || spacing <= 0.0) return 1;
+  const double rho = std::sqrt(beta) / (a0 * spacing);
+  if (rho >= 1.0 / (2.0 * pi)) return 1;
+  return int(std::min(50.0, std::ceil(double(cells) * cells / (pi * pi * cfl * rho))));
+}
+
+int Multigrid::coarsest_iterations(const FluidParams& prm, const PseudoProblem& pb) const {
+  if (prm.multigrid_coarsest_iterations > 0) return prm.multigrid_coarsest_iterations;
+  const double a0 = (!pb.steady && prm.point_implicit) ? pb.bdf.a0 : 0.0;
+  return auto_coarsest_iterations(prm.beta, a0, coarsest_spacing_, coarsest_cells_,
+                                  std::min(prm.cfl, prm.multigrid_coarsest_cfl));
 }
 
 Multigrid::~Multigrid() = default;
@@ -272,10 +296,10 @@ void Multigrid::visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, 
     // The coarsest level carries the smoothest pressure modes; with dt much shorter than its
     // cells' acoustic time they relax like a diffusion at a step ~ dt/h_coarse, which one
     // iteration a visit leaves unsolved on fine grids (docs/performance.md).
+    const int iterations = coarsest_iterations(prm, pb);
     FluidParams coarsest = prm;
-    if (prm.multigrid_coarsest_iterations > 1) coarsest.cfl = std::min(prm.cfl, prm.multigrid_coarsest_cfl);
-    for (int it = 0; it < prm.multigrid_coarsest_iterations; ++it)
-      lv.runge_kutta_iteration(coarsest, bcs, pb, nullptr, nullptr);
+    if (iterations > 1) coarsest.cfl = std::min(prm.cfl, prm.multigrid_coarsest_cfl);
+    for (int it = 0; it < iterations; ++it) lv.runge_kutta_iteration(coarsest, bcs, pb, nullptr, nullptr);
   }
   FlowState& dq = *c.correction;
   for (int comp = 0; comp < 4; ++comp) {

@@ -43,13 +43,25 @@ class Multigrid {
   /// state, which must be exchanged with its boundary conditions applied.
   void correct(FluidLevel& fine, const FluidParams& prm, const BoundaryConditions& bcs, const PseudoProblem& pb,
                int cycle_index);
+  /// Pseudo iterations of the coarsest level per visit: prm.multigrid_coarsest_iterations, or
+  /// for 0 (auto) auto_coarsest_iterations with this hierarchy's coarsest level.
+  int coarsest_iterations(const FluidParams& prm, const PseudoProblem& pb) const;
 
  private:
   struct Coarse;
   void visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, const BoundaryConditions& bcs,
              const PseudoProblem& pb, int cycle_index);
   std::vector<std::unique_ptr<Coarse>> coarse_;
+  double coarsest_spacing_ = 0.0;  // largest cube root of a node volume there, all ranks
+  int coarsest_cells_ = 0;         // most cells across it in one direction
 };
+
+/// The coarsest level's share of a dual-time step (docs/theory.md §7a): where even its own grid
+/// scale is overdamped, rho = sqrt(beta) / (a0 H) < 1/(2 pi) (a0 the BDF coefficient, H its
+/// spacing), the pressure relaxes there like a diffusion of number about cfl rho / 3 per
+/// iteration, and its smoothest mode, N cells across, needs N^2 / (pi^2 cfl rho) iterations
+/// (at most 50). Otherwise (acoustic regime, steady problems, a0 = 0) one.
+int auto_coarsest_iterations(double beta, double a0, double spacing, int cells, double cfl);
 
 /// Transfer operators between a level and the next coarser one (nested,
 /// aligned decompositions: coarse node I coincides with fine node 2I).

@@ -183,12 +183,15 @@ std::vector<KeySpec> build_keys() {
                   "sphere settling onto a wall, where the coarse correction barely couples to the flow and "
                   "stalled the fluid solves (docs/performance.md)."));
   k.push_back(at_least(key("solver.multigrid_coarsest_iterations", T::integer, "-", "1",
-                           "Pseudo iterations on the coarsest multigrid level per visit. In a dual-time step "
-                           "whose dt is much shorter than the coarsest cell's acoustic time the pressure "
-                           "relaxes there like a diffusion with a small step, and one iteration leaves the "
-                           "smooth pressure modes unsolved: the cycles per step then grow with the grid "
-                           "(docs/performance.md, \"Pseudo iterations per physical step\")."),
-                       1));
+                           "Pseudo iterations on the coarsest multigrid level per visit; 0 = chosen per "
+                           "step. In a dual-time step whose dt is much shorter than the coarsest cells' "
+                           "acoustic time the pressure relaxes there like a diffusion with a small step, "
+                           "and one iteration leaves its smooth modes to the cycles, which then grow with "
+                           "the grid. 0 takes N^2 / (pi^2 cfl rho) iterations (at most 50; N the coarsest "
+                           "level's cells across, rho = sqrt(beta) / (a0 H), a0 the BDF coefficient, H the "
+                           "coarsest spacing) where rho < 1/(2 pi), one elsewhere (docs/theory.md §7a, "
+                           "docs/performance.md \"Pseudo iterations per physical step\")."),
+                       0));
   k.push_back(positive(key("solver.multigrid_coarsest_cfl", T::number, "-", "2.0",
                            "Pseudo-time CFL of those iterations when there is more than one (at most "
                            "`solver.cfl`): the coarse levels' second-difference dissipation is at the four "

@@ -172,11 +172,23 @@ TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
   EXPECT_LT(d.max, 1e-8);
 }
 
+// The regimes of the automatic choice (docs/theory.md §7a), with the numbers of the cases that
+// set it: the cavity start-up of bench/pseudo_iterations.py on 97^3 (beta 10, dt = 1/96, BDF2,
+// coarsest 7^3 of spacing 1/6) is diffusive there; ten Cate E4 on the paper's grid (beta 52,
+// dt = 0.209 d/U, coarsest spacing 4/15 d, 40 cells) is acoustic; a steady problem has a0 = 0.
+TEST(MultigridCoarsest, AutomaticIterationsFollowTheRegimeOfTheCoarsestLevel) {
+  EXPECT_EQ(auto_coarsest_iterations(10.0, 1.5 * 96.0, 1.0 / 6.0, 6, 2.0), 14);
+  EXPECT_EQ(auto_coarsest_iterations(10.0, 1.5 * 48.0, 1.0 / 6.0, 6, 2.0), 1);  // 49^3: rho = 0.26
+  EXPECT_EQ(auto_coarsest_iterations(52.0, 1.5 / 0.209, 4.0 / 15.0, 40, 2.0), 1);
+  EXPECT_EQ(auto_coarsest_iterations(10.0, 0.0, 1.0 / 6.0, 6, 2.0), 1);
+  EXPECT_EQ(auto_coarsest_iterations(10.0, 1e6, 1.0 / 6.0, 6, 2.0), 50);
+}
+
 // A dual-time step much shorter than the coarsest cells' acoustic time (dt sqrt(beta) = h/8 on
 // a coarsest level of spacing 4h): the smooth pressure modes relax there like a diffusion with
 // a small step, and one coarsest iteration a cycle leaves them to the cycles. More iterations
-// there (at the lower CFL that repeated iterations need) take fewer cycles to the same steps
-// (1017 against 656 when written).
+// there (at the lower CFL that repeated iterations need), fixed or chosen automatically, take
+// fewer cycles to the same steps (1017 against 656 with ten when written).
 TEST(MultigridCavity, CoarsestIterationsTakeFewerCyclesToTheSameSteps) {
   auto run = [](int coarsest_iterations, int& cycles) {
     FluidParams p = vf::lid_cavity_params(100.0);
@@ -199,15 +211,19 @@ TEST(MultigridCavity, CoarsestIterationsTakeFewerCyclesToTheSameSteps) {
     }
     return vf::velocity_snapshot(c);
   };
-  int one = 0, ten = 0;
-  const auto a = run(1, one), b = run(10, ten);
+  int one = 0, ten = 0, automatic = 0;
+  const auto a = run(1, one), b = run(10, ten), c = run(0, automatic);
   const vf::ErrorNorms d = vf::snapshot_difference(PETSC_COMM_WORLD, a, b);
+  const vf::ErrorNorms e = vf::snapshot_difference(PETSC_COMM_WORLD, a, c);
   if (test::root())
     std::printf(
-        "[ multigrid ] 17^3, 2 steps dt = h/8: %d cycles with 1 coarsest iteration, %d with 10; max diff %.2e\n", one,
-        ten, d.max);
+        "[ multigrid ] 17^3, 2 steps dt = h/8: %d cycles with 1 coarsest iteration, %d with 10, %d with the "
+        "automatic choice; max diff %.2e, %.2e\n",
+        one, ten, automatic, d.max, e.max);
   EXPECT_LT(d.max, 1e-5);
+  EXPECT_LT(e.max, 1e-5);
   EXPECT_LT(ten, 0.8 * one);
+  EXPECT_LT(automatic, 0.8 * one);
 }
 
 }  // namespace
