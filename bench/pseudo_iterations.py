@@ -53,7 +53,7 @@ def main():
     ap.add_argument("--single-grid", action="store_true", help="the paper's single-grid iteration (no multigrid)")
     ap.add_argument("--grids", default="49,97,193", help="node counts per direction, comma-separated")
     ap.add_argument("--coarsest-iterations", type=int, default=0,
-                    help="solver.multigrid_coarsest_iterations (0: chosen per step, the bench default; 1: one a visit, the solver default)")
+                    help="solver.multigrid_coarsest_iterations (0: chosen per step, the default; 1: one a visit)")
     ap.add_argument("--tgv-results", help="results.json of an earlier `hibmpm validate tgv_re1600 --full` to reuse")
     ap.add_argument("--no-tgv", action="store_true", help="the cavity runs only")
     a = ap.parse_args()

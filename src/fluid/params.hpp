@@ -31,8 +31,7 @@ struct FluidParams {
   int multigrid_cycle = 1;                 // coarse visits per level: 1 V-cycle, 2 W-cycle
   bool multigrid_freeze_gaps = false;      // coarse levels: freeze_pinched_nodes (multigrid.hpp)
   double multigrid_coarse_eps2 = 0.25;     // eps2 on the coarse levels (robust smoothing at high cell Re)
-  int multigrid_coarsest_iterations =
-      1;  // pseudo iterations per visit of the coarsest level; 0: auto_coarsest_iterations
+  int multigrid_coarsest_iterations = 0;   // coarsest level's iterations a visit; 0: auto_coarsest_iterations
   double multigrid_coarsest_cfl = 2.0;     // their CFL when more than one (capped by cfl)
 
   // Convergence per physical step (§1.7)

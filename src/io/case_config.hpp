@@ -63,7 +63,7 @@ struct SolverConfig {
   int multigrid_levels = 1;
   std::string multigrid_cycle;
   bool multigrid_freeze_gaps = false;
-  int multigrid_coarsest_iterations = 1;
+  int multigrid_coarsest_iterations = 0;
   double multigrid_coarsest_cfl = 0.0;
   int max_pseudo_iterations = 0;
   double rel_tol = 0.0, abs_tol = 0.0, div_tol = 0.0, update_tol = 0.0;

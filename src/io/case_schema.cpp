@@ -182,7 +182,7 @@ std::vector<KeySpec> build_keys() {
                   "are fixed, a body's node on at least one side: a gap one coarse cell wide, as under a "
                   "sphere settling onto a wall, where the coarse correction barely couples to the flow and "
                   "stalled the fluid solves (docs/performance.md)."));
-  k.push_back(at_least(key("solver.multigrid_coarsest_iterations", T::integer, "-", "1",
+  k.push_back(at_least(key("solver.multigrid_coarsest_iterations", T::integer, "-", "0",
                            "Pseudo iterations on the coarsest multigrid level per visit; 0 = chosen per "
                            "step. In a dual-time step whose dt is much shorter than the coarsest cells' "
                            "acoustic time the pressure relaxes there like a diffusion with a small step, "
