@@ -74,7 +74,7 @@ def main():
         # After the impulsive start (steps 1-4) the lid's layer is thinner than a cell; from step 5 on the
         # flow has developed enough for the count to stop depending on the grid (docs/performance.md).
         it, developed = mean(iters[1:]), mean(iters[4:])
-        results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "developed_pseudo_iterations_per_step": developed,
+        results[f"cavity_{n}"] = {"pseudo_iterations_per_step": it, "developed_pseudo_iterations_per_step": developed if iters[4:] else None,
                                   "per_step": iters, "wall_s_per_step": wall}
         print(f"| cavity Re = 1000 | {n}^3 | {dt:.4g} | {it:.1f} | {developed:.1f} | {' '.join(map(str, iters))} | "
               f"{wall:.2f} |", flush=True)
