@@ -43,12 +43,12 @@ class Multigrid {
   /// state, which must be exchanged with its boundary conditions applied.
   void correct(FluidLevel& fine, const FluidParams& prm, const BoundaryConditions& bcs, const PseudoProblem& pb,
                int cycle_index);
-  /// Pseudo iterations of the coarsest level per visit: prm.multigrid_coarsest_iterations, or
-  /// for 0 (auto) auto_coarsest_iterations with this hierarchy's coarsest level.
-  int coarsest_iterations(const FluidParams& prm, const PseudoProblem& pb) const;
 
  private:
   struct Coarse;
+  /// Pseudo iterations of the coarsest level per visit: prm.multigrid_coarsest_iterations, or
+  /// for 0 (auto) auto_coarsest_iterations with this hierarchy's coarsest level.
+  int coarsest_iterations(const FluidParams& prm, const PseudoProblem& pb) const;
   void visit(std::size_t l, FluidLevel& finer, const FluidParams& prm, const BoundaryConditions& bcs,
              const PseudoProblem& pb, int cycle_index);
   std::vector<std::unique_ptr<Coarse>> coarse_;

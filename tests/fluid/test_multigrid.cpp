@@ -145,23 +145,30 @@ TEST(MultigridTransfers, FreezesTheFluidNodesOfAGapOneCoarseCellWide) {
 
 // Dual time stepping with multigrid in pseudo time: the same physical steps
 // as the single grid, to the per-step convergence tolerance.
+// Per-step tests tightened to `tol` (velocity update to `update_tol`), `steps` physical steps of dt
+// on an n^3 cavity, each converged; the pseudo iterations of all steps in `iterations`.
+vf::VelocitySnapshot cavity_steps(FluidParams p, int n, int steps, double dt, double tol, double update_tol,
+                                  int& iterations) {
+  p.max_pseudo_iterations = 2000;
+  p.tol_residual_rel = tol;
+  p.tol_residual_abs = 0.0;
+  p.tol_divergence = tol;
+  p.tol_update = update_tol;
+  auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, n, p);
+  iterations = 0;
+  for (int s = 0; s < steps; ++s) {
+    const StepReport r = c.solver->step(dt);
+    EXPECT_TRUE(r.converged);
+    iterations += r.pseudo_iterations;
+  }
+  return vf::velocity_snapshot(c);
+}
+
 TEST(MultigridCavity, UnsteadyStepsMatchSingleGrid) {
   auto run = [](int levels, int& iterations) {
     FluidParams p = vf::lid_cavity_params(100.0);
     p.multigrid_levels = levels;
-    p.max_pseudo_iterations = 2000;
-    p.tol_residual_rel = 1e-9;
-    p.tol_residual_abs = 0.0;
-    p.tol_divergence = 1e-9;
-    p.tol_update = 1e-12;
-    auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 9, p);  // 9^3 -> 5^3
-    iterations = 0;
-    for (int s = 0; s < 3; ++s) {
-      const StepReport r = c.solver->step(0.1);
-      EXPECT_TRUE(r.converged);
-      iterations += r.pseudo_iterations;
-    }
-    return vf::velocity_snapshot(c);
+    return cavity_steps(p, 9, 3, 0.1, 1e-9, 1e-12, iterations);  // 9^3 -> 5^3
   };
   int it1 = 0, it3 = 0;
   const auto a = run(1, it1), b = run(2, it3);
@@ -197,19 +204,7 @@ TEST(MultigridCavity, CoarsestIterationsTakeFewerCyclesToTheSameSteps) {
     p.cfl = 2.8;
     p.multigrid_levels = 3;  // 17^3 -> 9^3 -> 5^3
     p.multigrid_coarsest_iterations = coarsest_iterations;
-    p.max_pseudo_iterations = 2000;
-    p.tol_residual_rel = 1e-5;
-    p.tol_residual_abs = 0.0;
-    p.tol_divergence = 1e-5;
-    p.tol_update = 1e-9;
-    auto c = vf::make_lid_cavity(PETSC_COMM_WORLD, 17, p);
-    cycles = 0;
-    for (int s = 0; s < 2; ++s) {
-      const StepReport r = c.solver->step(1.0 / 128.0);
-      EXPECT_TRUE(r.converged);
-      cycles += r.pseudo_iterations;
-    }
-    return vf::velocity_snapshot(c);
+    return cavity_steps(p, 17, 2, 1.0 / 128.0, 1e-5, 1e-9, cycles);
   };
   int one = 0, ten = 0, automatic = 0;
   const auto a = run(1, one), b = run(10, ten), c = run(0, automatic);
