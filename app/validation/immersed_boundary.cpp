@@ -273,7 +273,7 @@ ValidationResult run_stokes_array(const ValidationContext& ctx) {
     last = vf::stokes_array_run(ctx.comm, s);
     unconverged += last.run.report.converged ? 0 : 1;
     h.push_back(last.h);
-    err.push_back(last.k / last.k_exact - 1.0);
+    err.push_back(std::fabs(last.k / last.k_exact - 1.0));  // the order of the error's size (its sign: K in the log)
     worst_balance = std::max(worst_balance, std::fabs(last.balance_over_driving - 1.0));
     log += fmt::format(
         "d/h {}: {}^3 nodes, {} triangles, K = {:.4f} (mean velocity {:.5f}), balance force / driving force - 1 = "

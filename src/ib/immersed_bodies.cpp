@@ -140,6 +140,7 @@ void ImmersedBodies::update(FluidSolver& solver, double t) {
   assign_nodes(solver.flags(), cls.ib_nodes);
   recon_ = std::make_shared<IbReconstruction>(grid_, solver.flags(), surfaces_, cls.ib_nodes, opt_.reconstruction);
   recon_->set_kinematics(body_fields(surfaces_, motions_, vertex_motion_));
+  recon_->set_viscosity(1.0 / solver.params().reynolds);
   solver.set_immersed_boundary([recon = recon_](FlowState& q) { recon->apply(q); });
   stats_.classification = cls.stats;
   stats_.reconstruction = recon_->stats();

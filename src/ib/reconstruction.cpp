@@ -165,6 +165,23 @@ constexpr std::array<Int3, 64> kNearCellsFirst = [] {
   for (int m = 0; m < 64; ++m) cells[m] = {key[m].second % 4 - 2, key[m].second / 4 % 4 - 2, key[m].second / 16 - 2};
   return cells;
 }();
+
+// The mapped distances xi = s / (1 + H s) of the node and the two probes. H is the wall's mean
+// curvature on the node's side (the triangle's normal points out of the body; a node inside a
+// two-sided body sees the wall concave). Only a wall that bulges into the node's fluid is mapped:
+// the flow outside a sphere is a series in 1/r, the flow inside one (a capsule's) a series in r,
+// which s itself fits. H s stays below 2 on the probe line, so xi stays a well-spread increasing
+// function of s at tight bends and sharp tips.
+std::array<double, 3> curved_profile_coordinates(const IbReconstruction::Target& t, const SurfaceMesh& body,
+                                                 const std::vector<double>& curvature) {
+  if (t.triangle < 0) return {t.d_b, t.s_c, t.s_2};
+  const Vec3 outward = triangle_normal(body.vertices, body.triangles[t.triangle]);
+  const double side = outward.dot(t.normal) >= 0.0 ? 1.0 : -1.0;
+  const double H = std::clamp(side * curvature[t.triangle], 0.0, 2.0 / t.s_2);
+  auto xi = [H](double s) { return s / (1.0 + H * s); };
+  return {xi(t.d_b), xi(t.s_c), xi(t.s_2)};
+}
+
 }  // namespace
 
 CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p) {
@@ -217,9 +234,12 @@ CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p) {
 
 IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, const std::vector<SurfaceMesh>& bodies,
                                    const std::vector<IbNode>& ib_nodes, const ReconstructionOptions& opt)
-    : grid_(grid), profile_(opt.profile) {
+    : grid_(grid), profile_(opt.profile), viscous_pressure_(opt.viscous_pressure) {
   const Grid& g = grid_;
   ReconstructionStats local;
+  std::vector<std::vector<double>> curvature(bodies.size());
+  if (opt.profile == ReconstructionOptions::Profile::curved)
+    for (std::size_t b = 0; b < bodies.size(); ++b) curvature[b] = triangle_mean_curvature(bodies[b]);
   targets_.reserve(ib_nodes.size());
   for (const IbNode& ib : ib_nodes) {
     Target t;
@@ -266,12 +286,15 @@ IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, con
       t.s_c = t.d_b;
       ++local.no_stencil;
     }
-    if (opt.profile == ReconstructionOptions::Profile::quadratic && t.stencil.valid) {
+    if (opt.profile != ReconstructionOptions::Profile::linear && t.stencil.valid) {
       t.s_2 = 2.0 * t.s_c - t.d_b;
       t.stencil_2 = locate_in_cells(g, ib.ijk, t.x_g + t.s_2 * t.normal);
       if (t.stencil_2.valid && !kinds_ok(flags, t.stencil_2, false, region)) t.stencil_2.valid = false;
       if (!t.stencil_2.valid) ++local.linear_only;
     }
+    t.xi = {t.d_b, t.s_c, t.s_2};
+    if (opt.profile == ReconstructionOptions::Profile::curved && t.stencil_2.valid)
+      t.xi = curved_profile_coordinates(t, bodies[t.body], curvature[t.body]);
     local.max_probe_over_h = std::max(local.max_probe_over_h, (t.s_c - t.d_b) / hb);
     targets_.push_back(t);
   }
@@ -325,27 +348,30 @@ void IbReconstruction::apply(FlowState& q) const {
       buffer_[n] = {q.p.data()[t.node], ug[0], ug[1], ug[2]};
       continue;
     }
-    double pc, p2;
+    double pc, p2, viscous_dpdn = 0.0;
     Vec3 uc, u2;
     sample_state(q, t.stencil, pc, uc);
     Vec3 ub;
     if (t.stencil_2.valid) {
-      // NUMERICS §2.6 quadratic, in w = u - u_G along the normal line (s from x_G).
+      // NUMERICS §2.6 quadratic, in w = u - u_G along the normal line, in the profile's coordinate
+      // xi (s from x_G, or its curvature-mapped value).
       sample_state(q, t.stencil_2, p2, u2);
       const Vec3 w1 = uc - ug, w2 = u2 - ug;
       const double wn1 = w1.dot(t.normal), wn2 = w2.dot(t.normal);
       const Vec3 wt1 = w1 - wn1 * t.normal, wt2 = w2 - wn2 * t.normal;
-      const Vec3 b = (wt2 / t.s_2 - wt1 / t.s_c) / (t.s_2 - t.s_c);
-      const Vec3 a = wt1 / t.s_c - b * t.s_c;
-      const double r = t.d_b / t.s_c;
-      ub = ug + t.d_b * a + t.d_b * t.d_b * b + wn1 * r * r * t.normal;
+      const auto [xb, x1, x2] = t.xi;
+      const Vec3 b = (wt2 / x2 - wt1 / x1) / (x2 - x1);
+      const Vec3 a = wt1 / x1 - b * x1;
+      const double r = xb / x1;
+      ub = ug + xb * a + xb * xb * b + wn1 * r * r * t.normal;
+      if (viscous_pressure_) viscous_dpdn = inverse_reynolds_ * 2.0 * wn1 / (t.s_c * t.s_c);
     } else {
       // NUMERICS §2.6 linear: u_b = u_G + d_b / s_c (u_c - u_G)
       ub = ug + (t.d_b / t.s_c) * (uc - ug);
     }
-    // NUMERICS §2.7: dp/dn = -a . n  =>  p_b = p_c + (a . n) (s_c - d_b)
+    // NUMERICS §2.7: dp/dn = -a . n (+ the viscous term)  =>  p_b = p_c - dp/dn (s_c - d_b)
     double pb = pc;
-    pb += kin_.wall_acceleration(t.body, t.triangle, t.weights, t.x_g).dot(t.normal) * (t.s_c - t.d_b);
+    pb += (kin_.wall_acceleration(t.body, t.triangle, t.weights, t.x_g).dot(t.normal) - viscous_dpdn) * (t.s_c - t.d_b);
     buffer_[n] = {pb, ub[0], ub[1], ub[2]};
   }
   for (std::size_t n = 0; n < targets_.size(); ++n)

@@ -86,9 +86,20 @@ struct ReconstructionOptions {
   /// NUMERICS §2.6: `linear` between x_G and the probe (the paper's rule), or `quadratic`
   /// through x_G and two probes at s_c and 2 s_c - d_b (tangential w = a s + b s^2, normal
   /// w_n = b_n s^2 from continuity at the rigid wall): the IB node may then lie beyond the
-  /// linear near-wall region of a boundary layer.
-  enum class Profile { linear, quadratic };
+  /// linear near-wall region of a boundary layer. `curved`: the quadratic profile in the mapped
+  /// distance xi = s / (1 + H s), H the mean curvature of the wall at x_G as seen from the
+  /// node's side. Near a sphere of radius R, xi is R (1 - R/r): the Stokes flow past it is a
+  /// cubic in xi with small cubic terms (1/4 and 1/2 of the wall slope against 13/4 and 7/2 of
+  /// the cubic in s), so the profile's error at the IB node drops about tenfold on coarse grids.
+  enum class Profile { linear, quadratic, curved };
   Profile profile = Profile::linear;
+  /// NUMERICS §2.7 with the viscous term of the normal momentum balance it neglects: dp/dn =
+  /// -a . n + Re^-1 d2w_n/ds2 at a rigid wall, the second derivative 2 w_n(s_c) / s_c^2 from the
+  /// first probe (the secant, not the wall value of the curved profile: along the normal it
+  /// follows the decay of dp/dn over the segment the condition spans; in Stokes flow past a
+  /// sphere it cuts the IB pressure's error about tenfold). Needs a two-probe profile and
+  /// set_viscosity().
+  bool viscous_pressure = false;
 };
 
 /// Trilinear interpolation stencil of a point in a cell of the ghosted patch.
@@ -122,6 +133,8 @@ class IbReconstruction {
                    const std::vector<IbNode>& ib_nodes, const ReconstructionOptions& opt = {});
 
   void set_kinematics(const BodyKinematics& k) { kin_ = k; }
+  /// 1/Re of the flow, for ReconstructionOptions::viscous_pressure.
+  void set_viscosity(double inverse_reynolds) { inverse_reynolds_ = inverse_reynolds; }
   const BodyKinematics& kinematics() const { return kin_; }
 
   /// Sets the owned IB nodes (p, u, v, w) and the owned solid nodes (velocity = body field)
@@ -140,6 +153,7 @@ class IbReconstruction {
     CellStencil stencil;
     double s_2 = 0.0;     // quadratic profile: the second probe (invalid stencil: linear)
     CellStencil stencil_2;
+    std::array<double, 3> xi{};  // the profile's coordinate at d_b, s_c and s_2 (= them unless curved)
   };
   const std::vector<Target>& targets() const { return targets_; }
 
@@ -155,6 +169,8 @@ class IbReconstruction {
   std::vector<SolidNode> solids_;
   ReconstructionStats stats_;
   ReconstructionOptions::Profile profile_;
+  bool viscous_pressure_;
+  double inverse_reynolds_ = 0.0;
   mutable std::vector<std::array<double, 4>> buffer_;
 };
 

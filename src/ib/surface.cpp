@@ -230,6 +230,36 @@ double surface_area(const std::vector<Vec3>& x, const std::vector<Tri>& tris) {
   return a;
 }
 
+std::vector<double> triangle_mean_curvature(const SurfaceMesh& m, double feature_angle) {
+  const std::size_t nt = m.triangles.size();
+  std::vector<Vec3> area_normal(nt);
+  std::vector<std::vector<int>> at_vertex(m.vertices.size());
+  for (std::size_t f = 0; f < nt; ++f) {
+    const Tri& t = m.triangles[f];
+    area_normal[f] = 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+    for (int v : t) at_vertex[v].push_back(static_cast<int>(f));
+  }
+  const double cos_feature = std::cos(feature_angle);
+  std::vector<double> curvature(nt, 0.0);
+  for (std::size_t f = 0; f < nt; ++f) {
+    const Tri& t = m.triangles[f];
+    const double area = area_normal[f].norm();
+    if (area == 0.0) continue;
+    const Vec3 n = area_normal[f] / area;
+    double divergence = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      Vec3 corner = Vec3::Zero();
+      for (int g : at_vertex[t[i]])
+        if (area_normal[g].dot(n) >= cos_feature * area_normal[g].norm()) corner += area_normal[g];
+      // grad lambda_i = n x (opposite edge, counter-clockwise) / (2 A)
+      const Vec3 grad = n.cross(m.vertices[t[(i + 2) % 3]] - m.vertices[t[(i + 1) % 3]]) / (2.0 * area);
+      divergence += corner.normalized().dot(grad);
+    }
+    curvature[f] = 0.5 * divergence;
+  }
+  return curvature;
+}
+
 double enclosed_volume(const std::vector<Vec3>& x, const std::vector<Tri>& tris) {
   double v = 0.0;
   for (const Tri& t : tris) v += x[t[0]].dot(x[t[1]].cross(x[t[2]])) / 6.0;

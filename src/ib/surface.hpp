@@ -61,6 +61,12 @@ Vec3 volume_moment(const std::vector<Vec3>& x, const std::vector<Tri>& tris);
 /// Mean distance of the vertices from their mean (a sphere's radius; a membrane's mean stretch
 /// against its value at rest).
 double mean_vertex_radius(const std::vector<Vec3>& x);
+/// Mean curvature H = (k1 + k2) / 2 of every triangle (positive where the surface bulges along its
+/// normal: 1/R on a sphere of radius R): half the surface divergence of the vertex normals
+/// interpolated linearly over the triangle. A corner's normal averages (area-weighted) the normals
+/// of the faces at that vertex within `feature_angle` (radians) of the triangle's own, so a sharp
+/// edge (a box) is not smeared into curvature.
+std::vector<double> triangle_mean_curvature(const SurfaceMesh& m, double feature_angle = 0.5);
 /// Generalised winding number (sum of signed solid angles / 4 pi): 1 inside, 0 outside.
 double winding_number(const std::vector<Vec3>& x, const std::vector<Tri>& tris, const Vec3& p);
 

@@ -110,7 +110,7 @@ struct SphereFlowRun {
 SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s);
 
 /// The case files' default IB reconstruction (immersed_boundary.profile = "quadratic",
-/// all_fluid_probe = false).
+/// viscous_pressure = false, all_fluid_probe = false).
 ReconstructionOptions case_file_reconstruction();
 
 /// Drag coefficient K = F / (6 pi mu a U) of a simple cubic array of spheres at volume fraction

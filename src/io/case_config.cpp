@@ -434,9 +434,9 @@ CaseConfig build_case_config(const CaseFile& f) {
   c.time = {f.boolean("time.steady"), f.number("time.dt"), f.number("time.end"), f.integer("time.max_steps")};
   if (!c.time.steady && c.time.dt > c.time.end)
     ck.fail(f.where("time.dt"), fmt::format("'time.dt' ({} s) exceeds 'time.end' ({} s)", c.time.dt, c.time.end));
-  c.ib = {f.string("immersed_boundary.profile"), f.boolean("immersed_boundary.all_fluid_probe"),
-          f.number("immersed_boundary.search_radius"), f.number("immersed_boundary.traction_probe"),
-          f.string("immersed_boundary.volume_flux_correction")};
+  c.ib = {f.string("immersed_boundary.profile"),          f.boolean("immersed_boundary.viscous_pressure"),
+          f.boolean("immersed_boundary.all_fluid_probe"), f.number("immersed_boundary.search_radius"),
+          f.number("immersed_boundary.traction_probe"),   f.string("immersed_boundary.volume_flux_correction")};
   c.coupling = {f.string("coupling.scheme"),         f.number("coupling.tolerance"),
                 f.number("coupling.relaxation"),     int(f.integer("coupling.max_iterations")),
                 f.boolean("coupling.aitken"),        f.boolean("coupling.predictor"),

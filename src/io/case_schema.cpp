@@ -252,8 +252,14 @@ std::vector<KeySpec> build_keys() {
   // [immersed_boundary]
   k.push_back(one_of(key("immersed_boundary.profile", T::string, "-", "\"quadratic\"",
                          "Velocity profile of the IB reconstruction along the normal (NUMERICS §2.6): `linear` (the "
-                         "paper's rule) or `quadratic` (through two probes; the validated default)."),
-                     {"linear", "quadratic"}));
+                         "paper's rule), `quadratic` (through two probes; the validated default) or `curved` (the "
+                         "quadratic in the curvature-mapped distance s / (1 + H s), H the wall's mean curvature; "
+                         "docs/immersed-boundary.md, \"The curved profile\")."),
+                     {"linear", "quadratic", "curved"}));
+  k.push_back(key("immersed_boundary.viscous_pressure", T::boolean, "-", "false",
+                  "Keep the viscous term of the normal momentum balance in the IB pressure's Neumann condition, "
+                  "dp/dn = -a.n + mu d2u_n/dn2 (NUMERICS §2.7 neglects it; it needs the `quadratic` or `curved` "
+                  "profile)."));
   k.push_back(key("immersed_boundary.all_fluid_probe", T::boolean, "-", "false",
                   "true: move the probe out until its host cell has 8 fluid nodes (the iteration-free rule); false: "
                   "the first host cell of fluid and IB nodes (probe nearer the wall)."));

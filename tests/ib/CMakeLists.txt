@@ -3,7 +3,8 @@ hibmpm_add_test(test_ib_surface SOURCES test_surface.cpp LABELS ib)
 # Fluid/IB/solid classification against analytic inside tests on a perturbed curvilinear grid,
 # identical on 1 and 2 ranks.
 hibmpm_add_test(test_ib_classification SOURCES test_classification.cpp RANKS 1 2 LABELS ib)
-# IB reconstruction: linear exactness (plane, sphere), pressure Neumann, Couette order, 1 vs 2 ranks.
+# IB reconstruction: linear exactness (plane, sphere), pressure Neumann, Couette order, 1 vs 2 ranks,
+# the curved profile on Stokes flow past a sphere.
 hibmpm_add_test(test_ib_reconstruction SOURCES test_reconstruction.cpp RANKS 1 2 LABELS ib)
 # Couette flow between immersed cylinders: L2 order >= 1.5 on 33/41/49 nodes across (~30 s).
 hibmpm_add_test(test_ib_couette SOURCES test_couette_ib.cpp LABELS ib slow)

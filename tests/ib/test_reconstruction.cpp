@@ -3,7 +3,8 @@
 // linear fields on any cell, and the normal-line interpolation is exact for them); the pressure
 // Neumann condition exact for a linear pressure whose normal gradient is -a . n; circular
 // Couette flow between two immersed cylinders identical on 1 and 2 ranks (its order:
-// test_couette_ib.cpp).
+// test_couette_ib.cpp); the curved profile and the viscous pressure term against the exact Stokes
+// flow past a sphere.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -177,7 +178,88 @@ double plane_profile_error(ReconstructionOptions::Profile profile) {
 
 TEST(IbReconstruction, QuadraticProfileExactForQuadraticWallLayer) {
   EXPECT_LT(plane_profile_error(ReconstructionOptions::Profile::quadratic), 1e-12);
+  EXPECT_LT(plane_profile_error(ReconstructionOptions::Profile::curved), 1e-12);  // a flat wall: H = 0
   EXPECT_GT(plane_profile_error(ReconstructionOptions::Profile::linear), 1e-4);
+}
+
+// Stokes flow past a fixed sphere of radius a at the origin, unit speed along x far away, mu = 1.
+Vec3 stokes_velocity(const Vec3& x, double a) {
+  const Vec3 U(1.0, 0.0, 0.0);
+  const double r = x.norm(), ux = U.dot(x);
+  return U - 0.75 * a * (U / r + x * ux / std::pow(r, 3)) -
+         0.25 * std::pow(a, 3) * (U / std::pow(r, 3) - 3.0 * x * ux / std::pow(r, 5));
+}
+double stokes_pressure(const Vec3& x, double a) {
+  return -1.5 * a * x[0] / std::pow(x.norm(), 3);
+}
+
+struct StokesErrors {
+  double u_rms = 0.0, p_rms = 0.0;
+};
+
+// The exact Stokes flow at every fluid node, the reconstruction iterated to its fixed point (host
+// cells with IB nodes): RMS errors of velocity and pressure over the IB nodes. a / h = (n - 1) / 4.
+StokesErrors stokes_sphere_errors(int n, ReconstructionOptions::Profile profile, bool viscous_pressure) {
+  const double a = 0.5, h = 2.0 / (n - 1);
+  const GridRecipe recipe = cartesian_grid({n, n, n}, Vec3(-1, -1, -1), Vec3(1, 1, 1), {false, false, false});
+  Grid grid(MPI_COMM_WORLD, recipe.layout, recipe.map);
+  NodeFlags flags(grid);
+  IbClassifier cls(grid);
+  const Vec3 c = 0.23 * h * Vec3(1.0, 0.37, -0.61);            // off the nodes
+  const std::vector<SurfaceMesh> bodies{icosphere(40, a, c)};  // edge 0.4 h at a/h 16
+  const IbClassifier::Result res = cls.classify(bodies, flags);
+  ReconstructionOptions opt;
+  opt.profile = profile;
+  opt.viscous_pressure = viscous_pressure;
+  opt.require_all_fluid = false;
+  IbReconstruction rec(grid, flags, bodies, res.ib_nodes, opt);
+  BodyKinematics kin;
+  kin.velocity = [](int, const Vec3&) { return Vec3::Zero(); };
+  rec.set_kinematics(kin);
+  rec.set_viscosity(1.0);
+  FlowState q(grid, "");
+  for_each(grid.ghosted(), [&](int i, int j, int k) {
+    const Vec3 x = grid.x(i, j, k) - c;
+    if (x.norm() < 0.5 * a) return;  // solid, never sampled
+    const Vec3 v = stokes_velocity(x, a);
+    q.p(i, j, k) = stokes_pressure(x, a);
+    for (int m = 0; m < 3; ++m) q[m + 1](i, j, k) = v[m];
+  });
+  q.exchange();
+  for (int it = 0; it < 60; ++it) {
+    rec.apply(q);
+    q.exchange();
+  }
+  double sum[3] = {0.0, 0.0, 0.0};
+  for (const IbNode& nd : res.ib_nodes) {
+    const auto [i, j, k] = nd.ijk;
+    const Vec3 x = grid.x(i, j, k) - c;
+    sum[0] += (Vec3(q[1](i, j, k), q[2](i, j, k), q[3](i, j, k)) - stokes_velocity(x, a)).squaredNorm();
+    sum[1] += std::pow(q.p(i, j, k) - stokes_pressure(x, a), 2);
+    sum[2] += 1.0;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sum, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  return {std::sqrt(sum[0] / sum[2]), std::sqrt(sum[1] / sum[2])};
+}
+
+// The curved profile on the exact Stokes flow past a sphere (U = 1, mu = 1; the wall pressure
+// varies by 3 around it). Measured: velocity RMS 3.9e-3, 1.16e-3, 3.3e-4 at a/h 4, 8, 16 (order
+// 1.77) against the quadratic profile's 2.1e-2, 5.3e-3, 1.0e-3; pressure RMS at a/h 8 2.2e-2 with
+// the viscous term, 0.39 without (the Neumann copy of p is first order where dp/dn != 0).
+TEST(IbReconstruction, CurvedProfileAndViscousPressureOnStokesFlowPastASphere) {
+  using P = ReconstructionOptions::Profile;
+  const StokesErrors c4 = stokes_sphere_errors(17, P::curved, true), c8 = stokes_sphere_errors(33, P::curved, true),
+                     c16 = stokes_sphere_errors(65, P::curved, true);
+  const StokesErrors q8 = stokes_sphere_errors(33, P::quadratic, true), n8 = stokes_sphere_errors(33, P::curved, false);
+  const double order = std::log2(c4.u_rms / c16.u_rms) / 2.0;
+  fmt::print(
+      "Stokes sphere: curved u RMS {:.3e} {:.3e} {:.3e} (order {:.2f}), quadratic {:.3e}; p RMS {:.3e}, without "
+      "the viscous term {:.3e}\n",
+      c4.u_rms, c8.u_rms, c16.u_rms, order, q8.u_rms, c8.p_rms, n8.p_rms);
+  EXPECT_LT(c8.u_rms, 0.3 * q8.u_rms);
+  EXPECT_GE(order, 1.6);
+  EXPECT_LT(c8.p_rms, 0.1 * n8.p_rms);
+  EXPECT_LT(c8.p_rms, 0.01 * 3.0);
 }
 
 verification::CouetteIbRun couette(MPI_Comm comm, int n, int mg) {

@@ -109,6 +109,41 @@ TEST(Transforms, ScaleRotateTranslate) {
   EXPECT_EQ(validate_surface(s), "");
 }
 
+// Mean curvature per triangle (the curved IB profile's H): 1/R on a sphere, 0 on a box's faces
+// (its edges are features, not curvature), 1/(2R) on a cylinder's side, and on a torus the
+// principal curvatures' mean at the outer and the inner (saddle) equator.
+TEST(Surface, TriangleMeanCurvatureOfSphereBoxCylinderAndTorus) {
+  const SurfaceMesh sphere = icosphere(7, 0.3, Vec3(0.1, -0.2, 0.3));
+  for (double H : triangle_mean_curvature(sphere)) EXPECT_NEAR(H, 1.0 / 0.3, 0.05 / 0.3);
+  for (double H : triangle_mean_curvature(box_surface(Vec3(0, 0, 0), Vec3(1, 2, 3), 3))) EXPECT_EQ(H, 0.0);
+  const SurfaceMesh cyl = cylinder_surface(0.5, 0.0, 2.0, 48, 8, 3);
+  const std::vector<double> hc = triangle_mean_curvature(cyl);
+  int side = 0;
+  for (std::size_t t = 0; t < cyl.triangles.size(); ++t) {
+    if (std::fabs(triangle_normal(cyl.vertices, cyl.triangles[t])[2]) > 0.5) {
+      EXPECT_NEAR(hc[t], 0.0, 1e-12);  // caps
+    } else {
+      EXPECT_NEAR(hc[t], 1.0 / (2 * 0.5), 0.01);
+      ++side;
+    }
+  }
+  EXPECT_EQ(side, 2 * 48 * 8);
+  const double R = 1.0, r = 0.4;
+  const SurfaceMesh torus = torus_surface(R, r, 96, 48);
+  const std::vector<double> ht = triangle_mean_curvature(torus);
+  std::size_t outer = 0, inner = 0;
+  double r_out = 0.0, r_in = 1e300;
+  for (std::size_t t = 0; t < torus.triangles.size(); ++t) {
+    const Tri& tr = torus.triangles[t];
+    const Vec3 c = (torus.vertices[tr[0]] + torus.vertices[tr[1]] + torus.vertices[tr[2]]) / 3.0;
+    const double rho = std::hypot(c[0], c[1]);
+    if (rho > r_out) r_out = rho, outer = t;
+    if (rho < r_in) r_in = rho, inner = t;
+  }
+  EXPECT_NEAR(ht[outer], 0.5 * (1 / r + 1 / (R + r)), 0.02 * ht[outer]);
+  EXPECT_NEAR(ht[inner], 0.5 * (1 / r - 1 / (R - r)), 0.03 * ht[inner]);
+}
+
 // Same triangles with the same corner coordinates, bit for bit.
 void expect_same_mesh(const SurfaceMesh& a, const SurfaceMesh& b) {
   ASSERT_EQ(a.triangles.size(), b.triangles.size());
