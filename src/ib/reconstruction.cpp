@@ -166,20 +166,18 @@ constexpr std::array<Int3, 64> kNearCellsFirst = [] {
   return cells;
 }();
 
-// The mapped distances xi = s / (1 + H s) of the node and the two probes. H is the wall's mean
-// curvature on the node's side (the triangle's normal points out of the body; a node inside a
-// two-sided body sees the wall concave). Only a wall that bulges into the node's fluid is mapped:
-// the flow outside a sphere is a series in 1/r, the flow inside one (a capsule's) a series in r,
-// which s itself fits. H s stays below 2 on the probe line, so xi stays a well-spread increasing
+// The curvature H of the curved profile's map xi = s / (1 + H s): the wall's mean curvature on
+// the node's side (the triangle's normal points out of the body; a node inside a two-sided body
+// sees the wall concave). Only a wall that bulges into the node's fluid is mapped: the flow
+// outside a sphere is a series in 1/r, the flow inside one (a capsule's) a series in r, which s
+// itself fits. H s stays below 2 on the probe line, so xi stays a well-spread increasing
 // function of s at tight bends and sharp tips.
-std::array<double, 3> curved_profile_coordinates(const IbReconstruction::Target& t, const SurfaceMesh& body,
-                                                 const std::vector<double>& curvature) {
-  if (t.triangle < 0) return {t.d_b, t.s_c, t.s_2};
+double curved_profile_curvature(const IbReconstruction::Target& t, const SurfaceMesh& body,
+                                const std::vector<double>& curvature) {
+  if (t.triangle < 0) return 0.0;
   const Vec3 outward = triangle_normal(body.vertices, body.triangles[t.triangle]);
   const double side = outward.dot(t.normal) >= 0.0 ? 1.0 : -1.0;
-  const double H = std::clamp(side * curvature[t.triangle], 0.0, 2.0 / t.s_2);
-  auto xi = [H](double s) { return s / (1.0 + H * s); };
-  return {xi(t.d_b), xi(t.s_c), xi(t.s_2)};
+  return std::clamp(side * curvature[t.triangle], 0.0, 2.0 / t.s_2);
 }
 
 }  // namespace
@@ -292,9 +290,8 @@ IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, con
       if (t.stencil_2.valid && !kinds_ok(flags, t.stencil_2, false, region)) t.stencil_2.valid = false;
       if (!t.stencil_2.valid) ++local.linear_only;
     }
-    t.xi = {t.d_b, t.s_c, t.s_2};
     if (opt.profile == ReconstructionOptions::Profile::curved && t.stencil_2.valid)
-      t.xi = curved_profile_coordinates(t, bodies[t.body], curvature[t.body]);
+      t.curvature = curved_profile_curvature(t, bodies[t.body], curvature[t.body]);
     local.max_probe_over_h = std::max(local.max_probe_over_h, (t.s_c - t.d_b) / hb);
     targets_.push_back(t);
   }
@@ -359,7 +356,9 @@ void IbReconstruction::apply(FlowState& q) const {
       const Vec3 w1 = uc - ug, w2 = u2 - ug;
       const double wn1 = w1.dot(t.normal), wn2 = w2.dot(t.normal);
       const Vec3 wt1 = w1 - wn1 * t.normal, wt2 = w2 - wn2 * t.normal;
-      const auto [xb, x1, x2] = t.xi;
+      // the curved profile's map, faded beyond the Oseen distance (the struct's comment)
+      const double nu = inverse_reynolds_, H = nu > 0.0 ? t.curvature * nu / (nu + wt2.norm() * t.s_2) : 0.0;
+      const double xb = t.d_b / (1.0 + H * t.d_b), x1 = t.s_c / (1.0 + H * t.s_c), x2 = t.s_2 / (1.0 + H * t.s_2);
       const Vec3 b = (wt2 / x2 - wt1 / x1) / (x2 - x1);
       const Vec3 a = wt1 / x1 - b * x1;
       const double r = xb / x1;

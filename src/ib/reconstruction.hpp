@@ -87,10 +87,13 @@ struct ReconstructionOptions {
   /// through x_G and two probes at s_c and 2 s_c - d_b (tangential w = a s + b s^2, normal
   /// w_n = b_n s^2 from continuity at the rigid wall): the IB node may then lie beyond the
   /// linear near-wall region of a boundary layer. `curved`: the quadratic profile in the mapped
-  /// distance xi = s / (1 + H s), H the mean curvature of the wall at x_G as seen from the
-  /// node's side. Near a sphere of radius R, xi is R (1 - R/r): the Stokes flow past it is a
-  /// cubic in xi with small cubic terms (1/4 and 1/2 of the wall slope against 13/4 and 7/2 of
-  /// the cubic in s), so the profile's error at the IB node drops about tenfold on coarse grids.
+  /// distance xi = s / (1 + H' s), H the mean curvature of the wall at x_G as seen from the
+  /// node's side. Near a sphere of radius R, xi with H' = H is R (1 - R/r): the Stokes flow past
+  /// it is a cubic in xi with small cubic terms (1/4 and 1/2 of the wall slope against 13/4 and
+  /// 7/2 of the cubic in s), so the profile's error at the IB node drops about tenfold on coarse
+  /// grids. That structure holds within the Oseen distance nu/|w| of the wall, so H' = H / (1 +
+  /// Re_p), Re_p = |w_t(s_2)| s_2 / nu the probe's Reynolds number: the quadratic profile in s
+  /// where the probes reach beyond it (a boundary layer). Needs set_viscosity().
   enum class Profile { linear, quadratic, curved };
   Profile profile = Profile::linear;
   /// NUMERICS §2.7 with the viscous term of the normal momentum balance it neglects: dp/dn =
@@ -153,7 +156,7 @@ class IbReconstruction {
     CellStencil stencil;
     double s_2 = 0.0;     // quadratic profile: the second probe (invalid stencil: linear)
     CellStencil stencil_2;
-    std::array<double, 3> xi{};  // the profile's coordinate at d_b, s_c and s_2 (= them unless curved)
+    double curvature = 0.0;  // curved profile: the wall's H on the node's side (0: the quadratic profile)
   };
   const std::vector<Target>& targets() const { return targets_; }
 

@@ -253,8 +253,8 @@ std::vector<KeySpec> build_keys() {
   k.push_back(one_of(key("immersed_boundary.profile", T::string, "-", "\"quadratic\"",
                          "Velocity profile of the IB reconstruction along the normal (NUMERICS §2.6): `linear` (the "
                          "paper's rule), `quadratic` (through two probes; the validated default) or `curved` (the "
-                         "quadratic in the curvature-mapped distance s / (1 + H s), H the wall's mean curvature; "
-                         "docs/immersed-boundary.md, \"The curved profile\")."),
+                         "quadratic in the curvature-mapped distance s / (1 + H s), H the wall's mean curvature, faded "
+                         "beyond the Oseen distance; docs/immersed-boundary.md, \"The curved profile\")."),
                      {"linear", "quadratic", "curved"}));
   k.push_back(key("immersed_boundary.viscous_pressure", T::boolean, "-", "false",
                   "Keep the viscous term of the normal momentum balance in the IB pressure's Neumann condition, "

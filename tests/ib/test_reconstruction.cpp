@@ -182,7 +182,8 @@ TEST(IbReconstruction, QuadraticProfileExactForQuadraticWallLayer) {
   EXPECT_GT(plane_profile_error(ReconstructionOptions::Profile::linear), 1e-4);
 }
 
-// Stokes flow past a fixed sphere of radius a at the origin, unit speed along x far away, mu = 1.
+// Stokes flow past a fixed sphere of radius a at the origin, unit speed along x far away; the
+// pressure in units of mu U / a (times 1/Re for the solver's rho U^2).
 Vec3 stokes_velocity(const Vec3& x, double a) {
   const Vec3 U(1.0, 0.0, 0.0);
   const double r = x.norm(), ux = U.dot(x);
@@ -198,8 +199,11 @@ struct StokesErrors {
 };
 
 // The exact Stokes flow at every fluid node, the reconstruction iterated to its fixed point (host
-// cells with IB nodes): RMS errors of velocity and pressure over the IB nodes. a / h = (n - 1) / 4.
-StokesErrors stokes_sphere_errors(int n, ReconstructionOptions::Profile profile, bool viscous_pressure) {
+// cells with IB nodes): RMS errors of velocity and pressure (in units of mu U / a) over the IB
+// nodes. a / h = (n - 1) / 4; Re = U d / nu (d = 2 a = 1) sets the pressure's scale and the curved profile's
+// Oseen fade (the field itself is the Stokes limit's).
+StokesErrors stokes_sphere_errors(int n, ReconstructionOptions::Profile profile, bool viscous_pressure,
+                                  double reynolds = 0.01) {
   const double a = 0.5, h = 2.0 / (n - 1);
   const GridRecipe recipe = cartesian_grid({n, n, n}, Vec3(-1, -1, -1), Vec3(1, 1, 1), {false, false, false});
   Grid grid(MPI_COMM_WORLD, recipe.layout, recipe.map);
@@ -216,13 +220,13 @@ StokesErrors stokes_sphere_errors(int n, ReconstructionOptions::Profile profile,
   BodyKinematics kin;
   kin.velocity = [](int, const Vec3&) { return Vec3::Zero(); };
   rec.set_kinematics(kin);
-  rec.set_viscosity(1.0);
+  rec.set_viscosity(1.0 / reynolds);
   FlowState q(grid, "");
   for_each(grid.ghosted(), [&](int i, int j, int k) {
     const Vec3 x = grid.x(i, j, k) - c;
     if (x.norm() < 0.5 * a) return;  // solid, never sampled
     const Vec3 v = stokes_velocity(x, a);
-    q.p(i, j, k) = stokes_pressure(x, a);
+    q.p(i, j, k) = stokes_pressure(x, a) / reynolds;
     for (int m = 0; m < 3; ++m) q[m + 1](i, j, k) = v[m];
   });
   q.exchange();
@@ -235,17 +239,17 @@ StokesErrors stokes_sphere_errors(int n, ReconstructionOptions::Profile profile,
     const auto [i, j, k] = nd.ijk;
     const Vec3 x = grid.x(i, j, k) - c;
     sum[0] += (Vec3(q[1](i, j, k), q[2](i, j, k), q[3](i, j, k)) - stokes_velocity(x, a)).squaredNorm();
-    sum[1] += std::pow(q.p(i, j, k) - stokes_pressure(x, a), 2);
+    sum[1] += std::pow(reynolds * q.p(i, j, k) - stokes_pressure(x, a), 2);
     sum[2] += 1.0;
   }
   MPI_Allreduce(MPI_IN_PLACE, sum, 3, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   return {std::sqrt(sum[0] / sum[2]), std::sqrt(sum[1] / sum[2])};
 }
 
-// The curved profile on the exact Stokes flow past a sphere (U = 1, mu = 1; the wall pressure
-// varies by 3 around it). Measured: velocity RMS 3.9e-3, 1.16e-3, 3.3e-4 at a/h 4, 8, 16 (order
-// 1.77) against the quadratic profile's 2.1e-2, 5.3e-3, 1.0e-3; pressure RMS at a/h 8 2.2e-2 with
-// the viscous term, 0.39 without (the Neumann copy of p is first order where dp/dn != 0).
+// The curved profile on the exact Stokes flow past a sphere (U = 1, a = 0.5, Re = U d / nu = 0.01;
+// the wall pressure varies by 3 mu U / a around it). Measured: velocity RMS 3.9e-3, 1.16e-3, 3.3e-4 at a/h 4, 8, 16
+// (order 1.77) against the quadratic profile's 2.1e-2, 5.3e-3, 1.0e-3; pressure RMS at a/h 8 2.2e-2 with the viscous
+// term, 0.39 without (the Neumann copy of p is first order where dp/dn != 0).
 TEST(IbReconstruction, CurvedProfileAndViscousPressureOnStokesFlowPastASphere) {
   using P = ReconstructionOptions::Profile;
   const StokesErrors c4 = stokes_sphere_errors(17, P::curved, true), c8 = stokes_sphere_errors(33, P::curved, true),
@@ -260,6 +264,19 @@ TEST(IbReconstruction, CurvedProfileAndViscousPressureOnStokesFlowPastASphere) {
   EXPECT_GE(order, 1.6);
   EXPECT_LT(c8.p_rms, 0.1 * n8.p_rms);
   EXPECT_LT(c8.p_rms, 0.01 * 3.0);
+}
+
+// Beyond the Oseen distance the curved profile fades into the quadratic one: with Re = U d / nu =
+// 1000 the probe Reynolds number is about 30 at a/h 8, so H' is about H / 30 and the two
+// reconstruct the same field to within a few per cent of the curved profile's gain at Re 0.01
+// (measured 3 %).
+TEST(IbReconstruction, CurvedProfileFadesIntoTheQuadraticBeyondTheOseenDistance) {
+  using P = ReconstructionOptions::Profile;
+  const double quadratic = stokes_sphere_errors(33, P::quadratic, false, 1000.0).u_rms;
+  const double faded = stokes_sphere_errors(33, P::curved, false, 1000.0).u_rms;
+  const double stokes = stokes_sphere_errors(33, P::curved, false, 0.01).u_rms;
+  fmt::print("a/h 8: quadratic u RMS {:.4e}, curved at Re 1000 {:.4e}, at Re 0.01 {:.4e}\n", quadratic, faded, stokes);
+  EXPECT_LT(std::fabs(faded - quadratic), 0.05 * (quadratic - stokes));
 }
 
 verification::CouetteIbRun couette(MPI_Comm comm, int n, int mg) {
