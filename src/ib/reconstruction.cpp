@@ -232,7 +232,7 @@ CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p) {
 
 IbReconstruction::IbReconstruction(const Grid& grid, const NodeFlags& flags, const std::vector<SurfaceMesh>& bodies,
                                    const std::vector<IbNode>& ib_nodes, const ReconstructionOptions& opt)
-    : grid_(grid), profile_(opt.profile), viscous_pressure_(opt.viscous_pressure) {
+    : grid_(grid), viscous_pressure_(opt.viscous_pressure) {
   const Grid& g = grid_;
   ReconstructionStats local;
   std::vector<std::vector<double>> curvature(bodies.size());
@@ -357,7 +357,8 @@ void IbReconstruction::apply(FlowState& q) const {
       const double wn1 = w1.dot(t.normal), wn2 = w2.dot(t.normal);
       const Vec3 wt1 = w1 - wn1 * t.normal, wt2 = w2 - wn2 * t.normal;
       // the curved profile's map, faded beyond the Oseen distance (the struct's comment)
-      const double nu = inverse_reynolds_, H = nu > 0.0 ? t.curvature * nu / (nu + wt2.norm() * t.s_2) : 0.0;
+      const double nu = inverse_reynolds_;
+      const double H = t.curvature > 0.0 && nu > 0.0 ? t.curvature * nu / (nu + wt2.norm() * t.s_2) : 0.0;
       const double xb = t.d_b / (1.0 + H * t.d_b), x1 = t.s_c / (1.0 + H * t.s_c), x2 = t.s_2 / (1.0 + H * t.s_2);
       const Vec3 b = (wt2 / x2 - wt1 / x1) / (x2 - x1);
       const Vec3 a = wt1 / x1 - b * x1;

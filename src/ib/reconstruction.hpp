@@ -171,7 +171,6 @@ class IbReconstruction {
   };
   std::vector<SolidNode> solids_;
   ReconstructionStats stats_;
-  ReconstructionOptions::Profile profile_;
   bool viscous_pressure_;
   double inverse_reynolds_ = 0.0;
   mutable std::vector<std::array<double, 4>> buffer_;
