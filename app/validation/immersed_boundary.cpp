@@ -119,7 +119,8 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
   int unconverged = 0;
   vf::SphereFlowSetup s;
   // The linear IB profile (the paper's) makes the body too draggy at these resolutions (control-box
-  // Cd 1.39, L/d 1.22 on d/h = 12.7); the quadratic profile with the nearer probe gives 1.06 / 0.96.
+  // Cd 1.39, L/d 1.22 on d/h = 12.7); the quadratic profile with the nearer probe gives 1.06 / 0.96, the
+  // curved one (the case files') 1.09 / 0.97.
   s.reconstruction = vf::case_file_reconstruction();
   for (int n : ppd) {
     s.points_per_diameter = n;
@@ -199,7 +200,8 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
           "zero-gradient "
           "outflow (p = 0) at x = {}d, slip walls at +-{}d; uniform spacing in the box [-{}d, {}d] x [-{}d, {}d]^2, "
           "spacing growing by about {:.0f}% per cell outside it at d/h = 16 (one map refined). IB velocity by the "
-          "quadratic wall profile through the first fluid/IB host cell (NUMERICS §2.6). Steady FAS multigrid "
+          "{} wall profile through the first fluid/IB host cell (NUMERICS §2.6, the case files' default). Steady FAS "
+          "multigrid "
           "iterations (JST dissipation in momentum 1/64) from the uniform stream to a residual drop of {:.0e}. Cd = "
           "F_x / "
           "(rho U^2 pi d^2 / 8) from the discrete momentum balance of the sphere's IB and solid nodes (the force "
@@ -209,7 +211,7 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
           "the wake axis (linear zero crossing) to the rear of the sphere. Reference: Johnson & Patel (1999, JFM 378), "
           "Cd = {}, L/d = {}. Quick: one grid, looser bounds (6% and 10%). ",
           s.upstream, s.downstream, s.half_width, s.band_upstream, s.band_downstream, s.band_side, s.band_side,
-          100.0 * s.growth, s.relative_drop, kCd, kWake) +
+          100.0 * s.growth, profile_name(s.reconstruction.profile), s.relative_drop, kCd, kWake) +
       log;
   return r;
 }
@@ -288,17 +290,18 @@ ValidationResult run_stokes_array(const ValidationContext& ctx) {
   r.rows.push_back({"balance_force_err", worst_balance, 0.0, std::nullopt, Sense::at_most, grid});
   r.rows.push_back({"unconverged_grids", double(unconverged), 0.0, 0.0, Sense::at_most, grid});
   plot_error_convergence(ctx, r, "K relative error", h, err, "Stokes array, drag coefficient K");
-  r.notes = fmt::format(
-                "Sphere of diameter d at the centre of the fully periodic cube of side {} d (a simple cubic array, "
-                "volume fraction c = {:.5f}), the fluid driven along x by a body force, Re = {} on the mean "
-                "velocity; steady FAS multigrid iterations from rest with beta = (nu / 2h)^2, quadratic IB "
-                "profile. K = F / (6 pi mu a U), F the body force on the whole cell (it balances the mean "
-                "pressure gradient of Zick & Homsy's set-up), U the mean velocity over the cell, against the "
-                "series of Sangani & Acrivos (1982), K = {:.4f} (Zick & Homsy 1982, Table 2: 2.810 at c = 0.064). "
-                "balance_force_err: the body's momentum-balance force against the body force on all the fluid. "
-                "Quick: d/h 8, 12, 16, bound 6%. ",
-                s.cell, last.concentration, s.re, last.k_exact) +
-            log;
+  r.notes =
+      fmt::format(
+          "Sphere of diameter d at the centre of the fully periodic cube of side {} d (a simple cubic array, "
+          "volume fraction c = {:.5f}), the fluid driven along x by a body force, Re = {} on the mean "
+          "velocity; steady FAS multigrid iterations from rest with beta = (nu / 2h)^2, {} IB "
+          "profile (the case files'). K = F / (6 pi mu a U), F the body force on the whole cell (it balances the mean "
+          "pressure gradient of Zick & Homsy's set-up), U the mean velocity over the cell, against the "
+          "series of Sangani & Acrivos (1982), K = {:.4f} (Zick & Homsy 1982, Table 2: 2.810 at c = 0.064). "
+          "balance_force_err: the body's momentum-balance force against the body force on all the fluid. "
+          "Quick: d/h 8, 12, 16, bound 6%. ",
+          s.cell, last.concentration, s.re, profile_name(s.reconstruction.profile), last.k_exact) +
+      log;
   return r;
 }
 
@@ -308,7 +311,8 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
   vf::TranslatingSphereSetup s;
   s.points_per_diameter = full ? 16 : 8;
   // As sphere_re100: with the linear profile the drag alternates by 15 % peak-to-peak as the body
-  // crosses the grid on d/h = 8, with the quadratic one by 3 %.
+  // crosses the grid on d/h = 8, with the quadratic one by 3 % (both on a drifting sub-cell phase,
+  // docs/immersed-boundary.md).
   s.reconstruction = vf::case_file_reconstruction();
   if (!full) {  // per-step tolerances of the quick run: ~40 multigrid cycles per step instead of ~150
     s.tol_divergence = 1e-3;
@@ -365,7 +369,7 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
       "diameters; slip sides at +-{}d, fluid at rest {}d ahead of the end position, outflow {}d behind the start; "
       "uniform spacing along the whole path. Before every physical step the sphere is placed at its new position "
       "and the grid reclassified; nodes it uncovers are IB nodes in their first step (NUMERICS §2.9), solid nodes "
-      "carry the body velocity; quadratic IB wall profile as in sphere_re100. dt = {:.4f} d/U (body CFL {}), BDF2, "
+      "carry the body velocity; {} IB wall profile as in sphere_re100. dt = {:.4f} d/U (body CFL {}), BDF2, "
       "FAS multigrid in pseudo time (beta = {:.0f}). Drag "
       "after every step from the discrete momentum balance of the body's IB and solid nodes (NUMERICS §2.11; no "
       "momentum dissipation at this beta, docs/fsi.md); cd_rel_err compares its mean over the last 2 diameters "
@@ -375,9 +379,10 @@ ValidationResult run_translating_sphere(const ValidationContext& ctx) {
       "balance gives {:.3f}, its whole-domain balance {:.3f}). Fresh nodes {} (forced IB {}), dead nodes {}; {:.1f} "
       "multigrid cycles per step; IB update {:.2f} s per step; {:.0f} s in all (fixed sphere {:.0f} s). Quick: "
       "d/h = 8, bounds 8%. ",
-      s.re, s.travel, s.half_width, s.ahead, s.behind, run.dt, s.body_cfl, run.beta, f.upstream, run.cd_mean, fixed.cd,
-      fixed.cd_ib_balance, fixed.cd_momentum, run.fresh_nodes, run.fresh_forced, run.dead_nodes,
-      run.pseudo_iterations / steps, run.wall_update / steps, run.wall_seconds, fixed.run.wall_seconds);
+      s.re, s.travel, s.half_width, s.ahead, s.behind, profile_name(s.reconstruction.profile), run.dt, s.body_cfl,
+      run.beta, f.upstream, run.cd_mean, fixed.cd, fixed.cd_ib_balance, fixed.cd_momentum, run.fresh_nodes,
+      run.fresh_forced, run.dead_nodes, run.pseudo_iterations / steps, run.wall_update / steps, run.wall_seconds,
+      fixed.run.wall_seconds);
   return r;
 }
 

@@ -178,9 +178,9 @@ FlowBodies::FlowBodies(const CaseConfig& c, const Scaling& s, const Grid& grid, 
           names_[m.ib_index], m.solid.params().h * s.length, h * s.length));
   wall_gap_ = c.coupling.wall_gap * h;
   ImmersedBodiesOptions opt;
-  opt.reconstruction.profile = c.ib.profile == "linear"   ? ReconstructionOptions::Profile::linear
-                               : c.ib.profile == "curved" ? ReconstructionOptions::Profile::curved
-                                                          : ReconstructionOptions::Profile::quadratic;
+  for (auto pr : {ReconstructionOptions::Profile::linear, ReconstructionOptions::Profile::quadratic,
+                  ReconstructionOptions::Profile::curved})
+    if (c.ib.profile == profile_name(pr)) opt.reconstruction.profile = pr;
   opt.reconstruction.viscous_pressure = c.ib.viscous_pressure;
   opt.reconstruction.require_all_fluid = c.ib.all_fluid_probe;
   opt.search_radius = c.ib.search_radius * h;

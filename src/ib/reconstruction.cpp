@@ -182,6 +182,15 @@ double curved_profile_curvature(const IbReconstruction::Target& t, const Surface
 
 }  // namespace
 
+const char* profile_name(ReconstructionOptions::Profile p) {
+  switch (p) {
+    case ReconstructionOptions::Profile::linear: return "linear";
+    case ReconstructionOptions::Profile::quadratic: return "quadratic";
+    case ReconstructionOptions::Profile::curved: return "curved";
+  }
+  return "?";
+}
+
 CellStencil locate_in_cells(const Grid& g, const Int3& near, const Vec3& p) {
   CellStencil out;
   const Box& gb = g.ghosted();

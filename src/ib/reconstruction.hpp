@@ -104,6 +104,8 @@ struct ReconstructionOptions {
   /// set_viscosity().
   bool viscous_pressure = false;
 };
+/// "linear", "quadratic" or "curved": the case files' `immersed_boundary.profile` values.
+const char* profile_name(ReconstructionOptions::Profile p);
 
 /// Trilinear interpolation stencil of a point in a cell of the ghosted patch.
 struct CellStencil {

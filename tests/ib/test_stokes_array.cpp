@@ -21,8 +21,8 @@ TEST(StokesArray, SeriesGivesZickAndHomsysTable) {
 }
 
 TEST(StokesArray, DragConvergesAtSecondOrderAndTheBalanceCarriesAllTheDrivingForce) {
-  // c = 0.065 (L = 2 d), d/h 8 and 12; measured +9.5 % and +4.8 %, order 1.7 (2.0 with d/h 16,
-  // docs/validation.md).
+  // c = 0.065 (L = 2 d), d/h 8 and 12, the case files' curved profile (quadratic: +9.5 % and +4.8 %,
+  // order 1.7; docs/validation.md).
   std::vector<double> h, err;
   vf::StokesArraySetup s;
   for (int n : {8, 12}) {
@@ -33,10 +33,9 @@ TEST(StokesArray, DragConvergesAtSecondOrderAndTheBalanceCarriesAllTheDrivingFor
     ASSERT_TRUE(r.run.report.converged);
     EXPECT_NEAR(r.balance_over_driving, 1.0, 1e-4);
     h.push_back(r.h);
-    err.push_back(r.k / r.k_exact - 1.0);
+    err.push_back(std::fabs(r.k / r.k_exact - 1.0));
   }
-  EXPECT_GT(err[1], 0.0);  // the IB's drag is high on coarse grids (docs/validation.md)
-  EXPECT_LT(err[1], 0.06);
+  EXPECT_LT(err[1], 0.03);
   EXPECT_GT(vf::fitted_order(h, err), 1.5);
 }
 
