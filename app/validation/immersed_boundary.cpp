@@ -120,7 +120,7 @@ ValidationResult run_sphere_re100(const ValidationContext& ctx) {
   vf::SphereFlowSetup s;
   // The linear IB profile (the paper's) makes the body too draggy at these resolutions (control-box
   // Cd 1.39, L/d 1.22 on d/h = 12.7); the quadratic profile with the nearer probe gives 1.06 / 0.96, the
-  // curved one (the case files') 1.09 / 0.97.
+  // curved one 1.09 / 0.97.
   s.reconstruction = vf::case_file_reconstruction();
   for (int n : ppd) {
     s.points_per_diameter = n;

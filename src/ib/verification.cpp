@@ -414,7 +414,7 @@ TranslatingSphereRun translating_sphere_run(MPI_Comm comm, const TranslatingSphe
 
 ReconstructionOptions case_file_reconstruction() {
   ReconstructionOptions r;
-  r.profile = ReconstructionOptions::Profile::curved;
+  r.profile = ReconstructionOptions::Profile::quadratic;
   r.require_all_fluid = false;
   return r;
 }

@@ -109,7 +109,7 @@ struct SphereFlowRun {
 };
 SphereFlowRun sphere_flow_run(MPI_Comm comm, const SphereFlowSetup& s);
 
-/// The case files' default IB reconstruction (immersed_boundary.profile = "curved",
+/// The case files' default IB reconstruction (immersed_boundary.profile = "quadratic",
 /// viscous_pressure = false, all_fluid_probe = false).
 ReconstructionOptions case_file_reconstruction();
 

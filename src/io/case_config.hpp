@@ -70,7 +70,7 @@ struct SolverConfig {
 };
 
 struct ImmersedBoundaryConfig {
-  std::string profile = "curved";
+  std::string profile = "quadratic";
   bool viscous_pressure = false;
   bool all_fluid_probe = false;
   double search_radius = 2.0, traction_probe = 1.5;  // grid spacings

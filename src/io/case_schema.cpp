@@ -250,9 +250,9 @@ std::vector<KeySpec> build_keys() {
   k.push_back(key("boundary.<face>.patch[].pressure", T::number, "Pa", "0.0", "Patch reference pressure."));
 
   // [immersed_boundary]
-  k.push_back(one_of(key("immersed_boundary.profile", T::string, "-", "\"curved\"",
+  k.push_back(one_of(key("immersed_boundary.profile", T::string, "-", "\"quadratic\"",
                          "Velocity profile of the IB reconstruction along the normal (NUMERICS §2.6): `linear` (the "
-                         "paper's rule), `quadratic` (through two probes) or `curved` (the default: the "
+                         "paper's rule), `quadratic` (through two probes; the default) or `curved` (the "
                          "quadratic in the curvature-mapped distance s / (1 + H s), H the wall's mean curvature, faded "
                          "beyond the Oseen distance; docs/immersed-boundary.md, \"The curved profile\")."),
                      {"linear", "quadratic", "curved"}));
